@@ -1,0 +1,141 @@
+"""Struct-of-arrays particle set.
+
+Rows are the particles a rank holds: the ones it owns and copies of its neighbours' (halo
+rows, including periodic images). After the per-step sort the two kinds are interleaved in
+cell order; the boolean column `owned` tells them apart.
+
+Columns (SI units): id (global id), kind (FLUID or WALL), x (m), v (m/s), rho (kg/m^3),
+mass (kg), a (m/s^2, acceleration of the last force evaluation), drho (kg/m^3/s), shift
+(m, particle-shifting displacement to apply at the next drift), p (Pa), nu_t (m^2/s, eddy
+viscosity), vw (m/s, extrapolated wall velocity of the generalised wall boundary).
+"""
+
+import numpy as np
+
+FLUID = 0
+WALL = 1
+KIND_NAMES = {FLUID: "fluid", WALL: "wall"}
+
+# name -> (dtype, width); width 3 columns are (n, 3) arrays.
+COLUMNS = {
+    "id": (np.int64, 1),
+    "kind": (np.uint8, 1),
+    "x": (np.float64, 3),
+    "v": (np.float64, 3),
+    "rho": (np.float64, 1),
+    "mass": (np.float64, 1),
+    "a": (np.float64, 3),
+    "drho": (np.float64, 1),
+    "shift": (np.float64, 3),
+    "p": (np.float64, 1),
+    "nu_t": (np.float64, 1),
+    "vw": (np.float64, 3),
+}
+# What a particle carries when it changes owner, and what a checkpoint stores.
+STATE = ("id", "kind", "x", "v", "rho", "mass", "a", "drho", "shift")
+# What a neighbour needs before the first pass of a force evaluation.
+HALO = ("id", "kind", "x", "v", "rho", "mass")
+# What a neighbour needs after the strain-rate and wall pass, before the force pass.
+HALO_LATE = ("nu_t", "p", "rho", "vw")
+
+
+class Particles:
+    """The rows a rank holds; see the module docstring for the columns."""
+
+    def __init__(self, n=0, **columns):
+        for name, (dtype, width) in COLUMNS.items():
+            shape = (n, 3) if width == 3 else (n,)
+            if name in columns:
+                arr = np.ascontiguousarray(columns[name], dtype=dtype)
+                if arr.shape != shape:
+                    raise ValueError(f"column {name!r} has shape {arr.shape}, expected {shape}")
+            else:
+                arr = np.zeros(shape, dtype=dtype)
+            setattr(self, name, arr)
+        unknown = set(columns) - set(COLUMNS) - {"owned"}
+        if unknown:
+            raise ValueError(f"unknown particle columns: {sorted(unknown)}")
+        self.owned = np.ones(n, dtype=np.bool_) if "owned" not in columns else np.asarray(
+            columns["owned"], dtype=np.bool_)
+
+    def __len__(self):
+        return self.id.shape[0]
+
+    @property
+    def n_owned(self):
+        return int(np.count_nonzero(self.owned))
+
+    def take(self, index, names=tuple(COLUMNS)):
+        """A new set with rows `index` (array of indices or boolean mask) of columns `names`."""
+        cols = {name: getattr(self, name)[index] for name in names}
+        n = len(cols["id"]) if "id" in cols else len(self.id[index])
+        return Particles(n, owned=self.owned[index], **cols)
+
+    def permute(self, order):
+        """Reorder every column in place by the index array `order`, one column at a time."""
+        for name in COLUMNS:
+            setattr(self, name, getattr(self, name)[order])
+        self.owned = self.owned[order]
+
+    @staticmethod
+    def concatenate(parts):
+        """One set holding the rows of `parts` in order."""
+        cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in COLUMNS}
+        cols["owned"] = np.concatenate([p.owned for p in parts])
+        return Particles(len(cols["id"]), **cols)
+
+
+def pack(ps, index, names):
+    """Rows `index` of columns `names` as one contiguous float64 buffer (m, ncol).
+
+    Integer columns travel bit for bit (int64 viewed as float64; uint8 cast exactly)."""
+    index = np.asarray(index)
+    m = index.shape[0]
+    widths = [COLUMNS[n][1] for n in names]
+    buf = np.empty((m, sum(widths)), dtype=np.float64)
+    col = 0
+    for name, width in zip(names, widths):
+        src = getattr(ps, name)[index]
+        if src.dtype == np.int64:
+            src = src.view(np.float64)
+        buf[:, col:col + width] = src.reshape(m, width)
+        col += width
+    return buf
+
+
+def unpack(buf, names, owned):
+    """A Particles set from a buffer made by `pack`; other columns are zero."""
+    m = buf.shape[0]
+    cols = {}
+    col = 0
+    for name in names:
+        dtype, width = COLUMNS[name]
+        part = buf[:, col:col + width]
+        if dtype == np.int64:
+            arr = np.ascontiguousarray(part).view(np.int64)
+        else:
+            arr = part.astype(dtype)
+        cols[name] = arr.reshape(m, 3) if width == 3 else arr.reshape(m)
+        col += width
+    return Particles(m, owned=np.full(m, owned, dtype=np.bool_), **cols)
+
+
+def ncols(names):
+    """Number of float64 columns that `pack` makes for `names`."""
+    return sum(COLUMNS[n][1] for n in names)
+
+
+def write_columns(ps, rows, buf, names):
+    """Write a buffer made by `pack` into rows `rows` of the existing set `ps`."""
+    col = 0
+    for name in names:
+        dtype, width = COLUMNS[name]
+        part = buf[:, col:col + width]
+        dst = getattr(ps, name)
+        if dtype == np.int64:
+            dst[rows] = np.ascontiguousarray(part).view(np.int64).reshape(-1)
+        elif width == 3:
+            dst[rows] = part
+        else:
+            dst[rows] = part[:, 0].astype(dtype)
+        col += width

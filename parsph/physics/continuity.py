@@ -1,0 +1,44 @@
+"""Continuity equation with density diffusion (DESIGN.md §1), pair terms.
+
+    drho_a/dt = sum_b m_b u_ab . grad_a W_ab
+              + 2 delta h c0 sum_b V_b psi_ab (r_ab . grad_a W_ab) / (r^2 + eta^2)
+
+with grad_a W_ab = W'(r) r_ab / r, so r_ab . grad_a W_ab = r W'(r), and
+
+    psi_ab = rho_a - rho_b                          (Molteni & Colagrossi 2009)
+    psi_ab = (rho_a - rho_b) - (rho_a^H - rho_b^H)  (Fourtakas et al. 2019)
+
+where the hydrostatic density difference follows from the EOS with b as reference
+(as in DualSPHysics): rho_a^H - rho_b^H = rho0 ((1 + rho0 g . r_ab / B)^(1/gamma) - 1).
+"""
+
+import numba as nb
+
+DDT_NONE = 0
+DDT_MOLTENI = 1
+DDT_FOURTAKAS = 2
+DDT = {"none": DDT_NONE, "molteni": DDT_MOLTENI, "fourtakas": DDT_FOURTAKAS}
+
+
+@nb.njit(cache=True, inline="always")
+def divergence_term(mb, ux, uy, uz, rx, ry, rz, dw_r):
+    """m_b u_ab . grad_a W_ab; dw_r = W'(r) / r."""
+    return mb * (ux * rx + uy * ry + uz * rz) * dw_r
+
+
+@nb.njit(cache=True, inline="always")
+def hydrostatic_density_difference(gdotr, rho0, b, gamma):
+    """rho_a^H - rho_b^H for g . r_ab = gdotr (m^2/s^2)."""
+    base = 1.0 + rho0 * gdotr / b
+    if base <= 0.0:
+        return -rho0
+    return rho0 * (base ** (1.0 / gamma) - 1.0)
+
+
+@nb.njit(cache=True, inline="always")
+def diffusion_term(variant, coeff, vb, rho_a, rho_b, gdotr, r2, eta2, dw_r, rho0, b, gamma):
+    """2 delta h c0 V_b psi_ab (r_ab . grad_a W_ab) / (r^2 + eta^2); coeff = 2 delta h c0."""
+    psi = rho_a - rho_b
+    if variant == DDT_FOURTAKAS:
+        psi -= hydrostatic_density_difference(gdotr, rho0, b, gamma)
+    return coeff * vb * psi * r2 * dw_r / (r2 + eta2)

@@ -1,0 +1,123 @@
+"""The force pass: continuity, momentum and the shifting gradient in one sweep over the
+neighbours of every owned particle (terms in continuity.py, momentum.py, shifting.py).
+
+Fluid rows get drho/dt, du/dt (including gravity) and the shifting displacement rate
+(m/s; multiplied by dt at the next drift). Dynamic-boundary wall rows get drho/dt from the
+continuity equation only; generalised-boundary walls get nothing (their density comes from
+the wall pass). Density diffusion acts between fluid particles only.
+"""
+
+import math
+
+import numba as nb
+
+from ..kernels import dw
+from ..particles import FLUID, WALL
+from .continuity import DDT_NONE, diffusion_term, divergence_term
+from .momentum import pressure_factor, viscous_factor
+from .shifting import surface_threshold
+
+
+@nb.njit(cache=True, parallel=True)
+def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
+               dim, h, kern, sig, nu0, ddt, delta, c0, rho0, b, gamma, gx, gy, gz,
+               adami, shift_a, acc, drho, shift):
+    n = x.shape[0]
+    r2max = 4.0 * h * h
+    eta2 = 0.01 * h * h
+    visc_coeff = 2.0 * (dim + 2)
+    ddt_coeff = 2.0 * delta * h * c0
+    for a in nb.prange(n):
+        if not owned[a]:
+            continue
+        c = cell[a]
+        if kind[a] == WALL:
+            acc[a, 0] = 0.0
+            acc[a, 1] = 0.0
+            acc[a, 2] = 0.0
+            shift[a, 0] = 0.0
+            shift[a, 1] = 0.0
+            shift[a, 2] = 0.0
+            dr = 0.0
+            if not adami:
+                for k in range(9):
+                    for f in range(ranges[c, k, 0], ranges[c, k, 1]):
+                        if kind[f] != FLUID:
+                            continue
+                        rx = x[a, 0] - x[f, 0]
+                        ry = x[a, 1] - x[f, 1]
+                        rz = x[a, 2] - x[f, 2]
+                        r2 = rx * rx + ry * ry + rz * rz
+                        if r2 >= r2max:
+                            continue
+                        r = math.sqrt(r2)
+                        dw_r = dw(r, h, kern, sig) / r
+                        dr += divergence_term(mass[f], v[a, 0] - v[f, 0], v[a, 1] - v[f, 1],
+                                              v[a, 2] - v[f, 2], rx, ry, rz, dw_r)
+            drho[a] = dr
+            continue
+
+        rho_a = rho[a]
+        pa_rho2 = p[a] / (rho_a * rho_a)
+        nu_a = nu0 + nu_t[a]
+        ax = gx
+        ay = gy
+        az = gz
+        dr = 0.0
+        gc0 = gc1 = gc2 = 0.0
+        divr = 0.0
+        for k in range(9):
+            for j in range(ranges[c, k, 0], ranges[c, k, 1]):
+                rx = x[a, 0] - x[j, 0]
+                ry = x[a, 1] - x[j, 1]
+                rz = x[a, 2] - x[j, 2]
+                r2 = rx * rx + ry * ry + rz * rz
+                if r2 >= r2max or r2 == 0.0:
+                    continue
+                r = math.sqrt(r2)
+                dw_r = dw(r, h, kern, sig) / r
+                mb = mass[j]
+                rho_b = rho[j]
+                vb = mb / rho_b
+                wall_b = kind[j] == WALL
+                # continuity uses the neighbour's own velocity (prescribed on walls)
+                dr += divergence_term(mb, v[a, 0] - v[j, 0], v[a, 1] - v[j, 1],
+                                      v[a, 2] - v[j, 2], rx, ry, rz, dw_r)
+                if ddt != DDT_NONE and not wall_b:
+                    gdotr = gx * rx + gy * ry + gz * rz
+                    dr += diffusion_term(ddt, ddt_coeff, vb, rho_a, rho_b, gdotr, r2, eta2,
+                                         dw_r, rho0, b, gamma)
+                # viscosity sees the extrapolated no-slip velocity of a generalised wall
+                if adami and wall_b:
+                    ux = v[a, 0] - vw[j, 0]
+                    uy = v[a, 1] - vw[j, 1]
+                    uz = v[a, 2] - vw[j, 2]
+                else:
+                    ux = v[a, 0] - v[j, 0]
+                    uy = v[a, 1] - v[j, 1]
+                    uz = v[a, 2] - v[j, 2]
+                udotr = ux * rx + uy * ry + uz * rz
+                fac = pressure_factor(mb, pa_rho2, p[j] / (rho_b * rho_b), dw_r)
+                fac += viscous_factor(mb, visc_coeff, nu_a, nu0 + nu_t[j], rho_a, rho_b,
+                                      udotr, r2, eta2, dw_r)
+                ax += fac * rx
+                ay += fac * ry
+                az += fac * rz
+                gc0 += vb * dw_r * rx
+                gc1 += vb * dw_r * ry
+                gc2 += vb * dw_r * rz
+                divr -= vb * dw_r * r2
+        acc[a, 0] = ax
+        acc[a, 1] = ay
+        acc[a, 2] = az
+        drho[a] = dr
+        if shift_a > 0.0 and divr > surface_threshold(dim):
+            speed = math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2)
+            coeff = -shift_a * h * speed
+            shift[a, 0] = coeff * gc0
+            shift[a, 1] = coeff * gc1
+            shift[a, 2] = coeff * gc2
+        else:
+            shift[a, 0] = 0.0
+            shift[a, 1] = 0.0
+            shift[a, 2] = 0.0

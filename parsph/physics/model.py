@@ -1,0 +1,51 @@
+"""The physical and numerical model of a run, as a case resolves it from its parameters.
+
+Every field is validated (parsph.config.check) when the object is made. Units are SI.
+"""
+
+from dataclasses import dataclass
+
+from ..config import check, param
+from ..kernels import NAMES as KERNELS
+
+
+@dataclass
+class Physics:
+    dim: int = param(3, "-", choices=(2, 3), help="spatial dimensions")
+    dx: float = param(0.01, "m", lo=0.0, lo_open=True, help="initial particle spacing")
+    h_over_dx: float = param(1.3, "-", lo=0.5, hi=3.0, help="smoothing length over spacing")
+    kernel: str = param("wendland", choices=tuple(KERNELS), help="smoothing kernel")
+    rho0: float = param(1000.0, "kg/m^3", lo=0.0, lo_open=True, help="reference density")
+    c0: float = param(30.0, "m/s", lo=0.0, lo_open=True, help="numerical speed of sound")
+    gamma: float = param(7.0, "-", lo=1.0, hi=10.0, help="Tait exponent")
+    p_background: float = param(0.0, "Pa", lo=0.0, help="background pressure added by the EOS")
+    nu: float = param(1e-6, "m^2/s", lo=0.0, help="laminar kinematic viscosity")
+    gx: float = param(0.0, "m/s^2", help="gravity (and body force per unit mass), x")
+    gy: float = param(0.0, "m/s^2", help="gravity (and body force per unit mass), y")
+    gz: float = param(0.0, "m/s^2", help="gravity (and body force per unit mass), z")
+    les: bool = param(False, help="Smagorinsky eddy viscosity on/off")
+    cs: float = param(0.12, "-", lo=0.0, hi=1.0, help="Smagorinsky constant")
+    delta: float = param(0.1, "-", lo=0.0, hi=1.0, help="density diffusion coefficient")
+    ddt: str = param("fourtakas", choices=("none", "molteni", "fourtakas"),
+                     help="density diffusion term")
+    wall: str = param("dynamic", choices=("dynamic", "adami"), help="boundary treatment")
+    cfl: float = param(0.2, "-", lo=0.0, hi=1.0, lo_open=True, help="time-step safety factor")
+    shifting: float = param(0.0, "-", lo=0.0, hi=10.0,
+                            help="particle shifting coefficient A (0: off)")
+
+    def __post_init__(self):
+        check(self)
+
+    @property
+    def h(self):
+        """Smoothing length (m)."""
+        return self.h_over_dx * self.dx
+
+    @property
+    def support(self):
+        """Kernel support radius 2h (m)."""
+        return 2.0 * self.h
+
+    @property
+    def gravity(self):
+        return (self.gx, self.gy, self.gz)

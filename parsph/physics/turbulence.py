@@ -1,0 +1,72 @@
+"""Smagorinsky eddy viscosity (Smagorinsky 1963), in the SPH form of the seed slides
+(Issa et al. 2006) and DESIGN.md §1:
+
+    (grad u)_a,ij = sum_b V_b (u_b,i - u_a,i) dW_ab / dx_a,j,      V_b = m_b / rho_b
+    S_ij = ((grad u)_ij + (grad u)_ji) / 2,      |S| = sqrt(2 S_ij S_ij)
+    nu_T,a = (Cs h)^2 |S_a|
+
+Units: u in m/s, h in m, nu_T in m^2/s. The filter width is h, as in the seed.
+"""
+
+import math
+
+import numba as nb
+
+from ..kernels import dw
+from ..particles import FLUID, WALL
+
+
+@nb.njit(cache=True, inline="always")
+def strain_norm(g00, g01, g02, g10, g11, g12, g20, g21, g22):
+    """|S| = sqrt(2 S_ij S_ij) of the velocity gradient g_ij = du_i/dx_j (1/s)."""
+    s01 = 0.5 * (g01 + g10)
+    s02 = 0.5 * (g02 + g20)
+    s12 = 0.5 * (g12 + g21)
+    ss = g00 * g00 + g11 * g11 + g22 * g22 + 2.0 * (s01 * s01 + s02 * s02 + s12 * s12)
+    return math.sqrt(2.0 * ss)
+
+
+@nb.njit(cache=True, parallel=True)
+def eddy_viscosity_pass(x, v, vw, rho, mass, kind, owned, cell, ranges,
+                        h, kern, sig, cs, adami, nu_t):
+    """nu_t of every owned fluid row (0 on walls). Wall neighbours contribute their wall
+    velocity: the extrapolated one (vw) for the generalised boundary, else their own."""
+    n = x.shape[0]
+    r2max = 4.0 * h * h
+    lc2 = (cs * h) * (cs * h)
+    for a in nb.prange(n):
+        if not owned[a]:
+            continue
+        if kind[a] != FLUID:
+            nu_t[a] = 0.0
+            continue
+        g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0
+        c = cell[a]
+        for k in range(9):
+            for b in range(ranges[c, k, 0], ranges[c, k, 1]):
+                rx = x[a, 0] - x[b, 0]
+                ry = x[a, 1] - x[b, 1]
+                rz = x[a, 2] - x[b, 2]
+                r2 = rx * rx + ry * ry + rz * rz
+                if r2 >= r2max or r2 == 0.0:
+                    continue
+                r = math.sqrt(r2)
+                f = mass[b] / rho[b] * dw(r, h, kern, sig) / r
+                if adami and kind[b] == WALL:
+                    du0 = vw[b, 0] - v[a, 0]
+                    du1 = vw[b, 1] - v[a, 1]
+                    du2 = vw[b, 2] - v[a, 2]
+                else:
+                    du0 = v[b, 0] - v[a, 0]
+                    du1 = v[b, 1] - v[a, 1]
+                    du2 = v[b, 2] - v[a, 2]
+                g00 += du0 * f * rx
+                g01 += du0 * f * ry
+                g02 += du0 * f * rz
+                g10 += du1 * f * rx
+                g11 += du1 * f * ry
+                g12 += du1 * f * rz
+                g20 += du2 * f * rx
+                g21 += du2 * f * ry
+                g22 += du2 * f * rz
+        nu_t[a] = lc2 * strain_norm(g00, g01, g02, g10, g11, g12, g20, g21, g22)

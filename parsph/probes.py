@@ -1,0 +1,125 @@
+"""Probes a case declares; sampled on every rank, reduced across ranks, written by rank 0.
+
+- Front(axis): the largest coordinate of any fluid particle along `axis` (m); a surge front.
+- PointProbe(name, point): Shepard-normalised fluid pressure (Pa) and velocity (m/s) at a
+  point (parsph.physics.interpolation), and the fluid fraction there.
+- HeightGauge(name, x, y, z0, z1, step): water height (m) on a vertical line: the height
+  above the highest sample whose interpolated fluid fraction is >= 0.5 where the fraction
+  falls below 0.5 (linear between samples); z0 when no sample is wet.
+
+Each probe turns its partial sums into columns; `columns` gives their names with units.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kernels import NAMES as KERNELS
+from .kernels import sigma
+from .particles import FLUID
+from .physics.interpolation import point_sums
+
+
+@dataclass
+class Front:
+    name: str = "front"
+    axis: int = 0
+
+    def columns(self):
+        return [f"{self.name} [m]"]
+
+
+@dataclass
+class PointProbe:
+    name: str
+    point: tuple
+
+    def columns(self):
+        return [f"{self.name}_p [Pa]", f"{self.name}_ux [m/s]", f"{self.name}_uy [m/s]",
+                f"{self.name}_uz [m/s]", f"{self.name}_fraction [-]"]
+
+    def points(self):
+        return np.array([self.point], dtype=np.float64)
+
+    def values(self, sums):
+        s = sums[0]
+        if s[0] <= 0.0:
+            return [np.nan, np.nan, np.nan, np.nan, 0.0]
+        return [s[1] / s[0], s[2] / s[0], s[3] / s[0], s[4] / s[0], s[0]]
+
+
+@dataclass
+class HeightGauge:
+    name: str
+    x: float
+    y: float
+    z0: float
+    z1: float
+    step: float
+    axis: int = 2  # the vertical axis: 1 in 2-D, 2 in 3-D
+
+    def columns(self):
+        return [f"{self.name} [m]"]
+
+    def heights(self):
+        n = int(np.floor((self.z1 - self.z0) / self.step)) + 1
+        return self.z0 + self.step * np.arange(n)
+
+    def points(self):
+        z = self.heights()
+        pts = np.zeros((len(z), 3))
+        pts[:, 0] = self.x
+        if self.axis == 2:
+            pts[:, 1] = self.y
+        pts[:, self.axis] = z
+        return pts
+
+    def values(self, sums):
+        z = self.heights()
+        frac = sums[:, 0]
+        wet = np.flatnonzero(frac >= 0.5)
+        if len(wet) == 0:
+            return [z[0]]
+        k = int(wet[-1])
+        if k == len(z) - 1:
+            return [z[k]]
+        f0, f1 = frac[k], frac[k + 1]
+        return [z[k] + (f0 - 0.5) / (f0 - f1) * (z[k + 1] - z[k])]
+
+class Sampler:
+    """Samples a case's probes: one Allreduce of all point sums, one of all fronts."""
+
+    def __init__(self, probes, physics, grid):
+        self.probes = list(probes)
+        self.grid = grid
+        self.phys = physics
+        self.kern = KERNELS[physics.kernel]
+        self.sig = sigma(self.kern, physics.dim, physics.h)
+        blocks = [p.points() for p in self.probes if hasattr(p, "points")]
+        self.points = np.concatenate(blocks) if blocks else np.zeros((0, 3))
+
+    def columns(self):
+        return [c for p in self.probes for c in p.columns()]
+
+    def sample(self, comm, ps, cells):
+        """One row of values (the columns of every probe, in order)."""
+        sums = np.zeros((len(self.points), 5))
+        if len(self.points):
+            point_sums(self.points, ps.x, ps.v, ps.rho, ps.p, ps.mass, ps.kind, ps.owned,
+                       cells.start, cells.lo, cells.dims, self.grid.origin, self.grid.size,
+                       self.phys.dim, self.phys.h, self.kern, self.sig, sums)
+            sums = comm.sum(sums.ravel()).reshape(sums.shape)
+        fronts = [p for p in self.probes if isinstance(p, Front)]
+        fluid = ps.owned & (ps.kind == FLUID)
+        local = [ps.x[fluid, p.axis].max() if fluid.any() else -np.inf for p in fronts]
+        front_values = comm.max(local) if fronts else []
+        row, k, f = [], 0, 0
+        for p in self.probes:
+            if isinstance(p, Front):
+                row.append(float(front_values[f]))
+                f += 1
+            else:
+                m = len(p.points())
+                row.extend(float(v) for v in p.values(sums[k:k + m]))
+                k += m
+        return row

@@ -1,0 +1,137 @@
+"""Drive a Simulation to the end: outputs, probes, progress on rank 0, the final summary.
+
+Output directory (DESIGN.md §5): CASE.xdmf, snapshots/CASE_NNNNN.h5, checkpoints/,
+probes.csv, diagnostics.csv, config.json.
+"""
+
+import logging
+import time
+from pathlib import Path
+
+from .io import hdf5, xdmf
+from .io.tables import Table
+from .probes import Sampler
+from .simulation import RunFailed
+
+log = logging.getLogger(__name__)
+
+DIAGNOSTICS = ["time [s]", "step", "dt [s]", "particles", "mass [kg]", "kinetic_energy [J]",
+               "max_u [m/s]", "max_nu_t [m^2/s]", "imbalance [-]", "wall [s]"]
+
+
+def _fmt_eta(seconds):
+    seconds = int(max(0, seconds))
+    return f"{seconds // 3600}:{seconds % 3600 // 60:02d}:{seconds % 60:02d}"
+
+
+class Runner:
+    def __init__(self, sim, out_dir):
+        self.sim = sim
+        self.out = Path(out_dir)
+        self.opts = sim.run_opts
+        self.name = sim.case.name
+        self.snapshots = []
+        self.sampler = Sampler(sim.case.probes(), sim.phys, sim.grid)
+
+    def _prepare_dirs(self):
+        comm = self.sim.comm
+        if comm.is_root:
+            for d in (self.out, self.out / "snapshots", self.out / "checkpoints"):
+                d.mkdir(parents=True, exist_ok=True)
+            (self.out / "config.json").write_text(self.sim.parameters_json() + "\n")
+        comm.barrier()
+
+    def snapshot(self):
+        sim = self.sim
+        t0 = time.perf_counter()
+        sim.refresh_pressure()
+        rel = f"snapshots/{self.name}_{len(self.snapshots):05d}.h5"
+        n = hdf5.write_snapshot(sim.comm, self.out / rel, sim.ps, sim.attrs())
+        self.snapshots.append((sim.t, rel, n))
+        if sim.comm.is_root:
+            xdmf.write(self.out / f"{self.name}.xdmf", self.snapshots)
+        d = sim.diagnostics()
+        if d["particles"] != sim.n_global:
+            raise RunFailed(f"particle count changed: {d['particles']} != {sim.n_global}")
+        self.diag.row([sim.t, sim.step, sim.dt, d["particles"], d["mass"], d["kinetic_energy"],
+                       d["max_u"], d["max_nu_t"], d["imbalance"], time.perf_counter() - self.wall0])
+        sim.timers["output"] += time.perf_counter() - t0
+        self.last_snapshot_step = sim.step
+
+    def checkpoint(self):
+        sim = self.sim
+        t0 = time.perf_counter()
+        path = self.out / "checkpoints" / f"{self.name}_{sim.step:08d}.h5"
+        hdf5.write_checkpoint(sim.comm, path, sim.ps, sim.attrs())
+        sim.timers["output"] += time.perf_counter() - t0
+        return path
+
+    def probe(self):
+        sim = self.sim
+        if not self.sampler.probes:
+            return
+        sim.refresh_pressure()
+        self.probes.row([sim.t] + self.sampler.sample(sim.comm, sim.ps, sim.cells))
+
+    def done(self):
+        o, s = self.opts, self.sim
+        return s.t >= o.t_end - 1e-12 or (o.max_steps and s.step >= o.max_steps)
+
+    def run(self):
+        sim, o = self.sim, self.opts
+        comm = sim.comm
+        self._prepare_dirs()
+        root = comm.is_root
+        self.diag = Table(self.out / "diagnostics.csv", DIAGNOSTICS, root)
+        self.probes = Table(self.out / "probes.csv", ["time [s]"] + self.sampler.columns(), root)
+        self.wall0 = time.perf_counter()
+        sim.start()
+        sim.timers = dict.fromkeys(sim.timers, 0.0)  # time the loop, not the JIT warm-up
+        log.info("%s: %d particles on %d rank(s), dim %d, h = %.4g m, dt0 = %.3g s, "
+                 "slabs along %s at cells %s", self.name, sim.n_global, comm.size, sim.phys.dim,
+                 sim.phys.h, sim.dt, "xyz"[sim.slabs.axis], sim.slabs.faces.tolist())
+        self.snapshot()
+        self.probe()
+        step0, t_start = sim.step, sim.t
+        next_out = sim.t + o.output_every if o.output_every > 0 else float("inf")
+        next_probe = sim.t + o.probe_every
+        next_ckpt = sim.t + o.checkpoint_every if o.checkpoint_every > 0 else float("inf")
+        last_report = time.perf_counter()
+        loop0 = time.perf_counter()
+        while not self.done():
+            sim.advance()
+            if sim.t >= next_probe - 1e-12:
+                self.probe()
+                while o.probe_every > 0 and next_probe <= sim.t + 1e-12:
+                    next_probe += o.probe_every
+            if sim.t >= next_out - 1e-12 and not self.done():
+                self.snapshot()
+                while next_out <= sim.t + 1e-12:
+                    next_out += o.output_every
+            if sim.t >= next_ckpt - 1e-12 and not self.done():
+                self.checkpoint()
+                while next_ckpt <= sim.t + 1e-12:
+                    next_ckpt += o.checkpoint_every
+            now = time.perf_counter()
+            if now - last_report >= o.progress_every:
+                last_report = now
+                rate = (sim.step - step0) / (now - loop0)
+                frac = (sim.t - t_start) / max(o.t_end - t_start, 1e-300)
+                eta = (now - loop0) * (1 - frac) / frac if frac > 0 else float("nan")
+                log.info("t = %.5g s (%.1f%%)  step %d  dt = %.3g s  %.1f steps/s  ETA %s",
+                         sim.t, 100 * min(frac, 1.0), sim.step, sim.dt, rate,
+                         _fmt_eta(eta) if eta == eta else "?")
+        wall_loop = time.perf_counter() - loop0
+        if self.last_snapshot_step != sim.step:
+            self.snapshot()
+        ckpt = self.checkpoint()
+        self.diag.close()
+        self.probes.close()
+        steps = sim.step - step0
+        rate = sim.n_global * steps / wall_loop if wall_loop > 0 else 0.0
+        log.info("done: t = %.5g s, %d steps in %.1f s wall (%.1f steps/s, %.3g particle-steps/s "
+                 "on %d rank(s)); output in %s", sim.t, steps, wall_loop,
+                 steps / wall_loop if wall_loop > 0 else 0.0, rate, comm.size, self.out)
+        log.info("phases (s, rank 0): %s", ", ".join(f"{k} {v:.2f}" for k, v in sim.timers.items()))
+        return {"steps": steps, "wall": wall_loop, "particle_steps_per_s": rate,
+                "checkpoint": ckpt, "snapshots": [self.out / s[1] for s in self.snapshots]}

@@ -1,0 +1,228 @@
+"""The step loop: drift -> migrate -> halo -> sort -> passes -> correct -> output.
+
+One code path for every number of ranks: serial runs are one-rank runs whose halo is the
+periodic images. Physics passes (parsph.physics) see arrays only; this module schedules
+them and hands the rows to parsph.parallel between passes.
+"""
+
+import dataclasses
+import json
+import logging
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .integrator import correct, drift_predict, rate_maxima, time_step
+from .kernels import NAMES as KERNELS
+from .kernels import sigma
+from .neighbours import Grid, build
+from .parallel.decomposition import Slabs, balanced_faces, check_fits, column_histogram, imbalance
+from .parallel.halo import Halo
+from .particles import FLUID, HALO_LATE, STATE, Particles
+from .physics.continuity import DDT
+from .physics.eos import pressure_pass
+from .physics.forces import force_pass
+from .physics.turbulence import eddy_viscosity_pass
+from .physics.walls import generalised_wall_pass
+
+log = logging.getLogger(__name__)
+
+
+class RunFailed(RuntimeError):
+    """The run cannot go on (NaN, a particle left the domain); raised on every rank."""
+
+
+class Simulation:
+    """A case on the ranks of `comm`: set-up, the step loop and the outputs."""
+
+    def __init__(self, case, run, comm, out_dir):
+        self.case = case
+        self.run_opts = run
+        self.comm = comm
+        self.phys = phys = case.physics()
+        self.out = Path(out_dir)
+        dom = case.domain()
+        self.lo = np.array(dom.lo, dtype=np.float64)
+        self.hi = np.array(dom.hi, dtype=np.float64)
+        self.periodic = tuple(bool(p) for p in dom.periodic)
+        self.grid = Grid.for_domain(self.lo, self.hi, self.periodic, phys.support, phys.dim)
+        self.slab_axis = int(np.argmax((self.hi - self.lo)[:phys.dim]))
+        check_fits(int(self.grid.shape[self.slab_axis]), comm.size, self.slab_axis,
+                   float(self.grid.size[self.slab_axis]))
+        self.kern = KERNELS[phys.kernel]
+        self.sig = sigma(self.kern, phys.dim, phys.h)
+        self.b = phys.rho0 * phys.c0 ** 2 / phys.gamma
+        self.adami = phys.wall == "adami"
+        self.t = 0.0
+        self.step = 0
+        self.dt = 0.0
+        self.timers = {k: 0.0 for k in ("neighbours", "halo", "strain", "forces", "integrate", "output")}
+        self.evaluations = 0
+
+    # -- set-up --------------------------------------------------------------------------------
+
+    def _slabs(self, x_owned):
+        """Slab faces at quantiles of the owned particles' cell columns (one Allreduce)."""
+        axis = self.slab_axis
+        ncol = int(self.grid.shape[axis])
+        cols = self.grid.coords(x_owned)[:, axis]
+        faces = balanced_faces(column_histogram(self.comm, cols, ncol), self.comm.size)
+        return Slabs(axis, faces, self.periodic[axis], self.comm.rank, self.comm.size)
+
+    def start(self):
+        """Initial particles from the case: every rank generates the same lattice and keeps
+        the rows of its own slab; ids are row numbers of the generated set."""
+        init = self.case.particles()
+        n = len(init.x)
+        ids = np.arange(n, dtype=np.int64)
+        # a contiguous block per rank for the histogram, then each keeps its slab
+        lo_row = n * self.comm.rank // self.comm.size
+        hi_row = n * (self.comm.rank + 1) // self.comm.size
+        self.slabs = self._slabs(init.x[lo_row:hi_row])
+        mine = self.slabs.owner(self.grid.coords(init.x)[:, self.slabs.axis]) == self.comm.rank
+        owned = Particles(int(mine.sum()), id=ids[mine], kind=init.kind[mine], x=init.x[mine],
+                          v=init.v[mine], rho=init.rho[mine], mass=init.mass[mine])
+        self.n_global = n
+        self.mass_global = float(np.sum(init.mass))
+        self.halo = Halo(self.comm, self.slabs, self.grid, self.lo, self.hi, self.periodic)
+        self._check_positions(owned)
+        self._assemble(owned)
+        acc, drho = self._evaluate()
+        ps = self.ps
+        ps.a[ps.owned] = acc[ps.owned]
+        ps.drho[ps.owned] = drho[ps.owned]
+        self.dt = self._next_dt()
+
+    # -- one force evaluation ------------------------------------------------------------------
+
+    def _assemble(self, owned):
+        """Owned rows after a drift -> owned + halo rows sorted by (cell, id), cell list."""
+        t0 = time.perf_counter()
+        owned = self.halo.migrate(owned)
+        rows = self.halo.build(owned)
+        t1 = time.perf_counter()
+        order, cells = build(self.grid, rows.x, rows.id)
+        rows.permute(order)
+        self.halo.reorder(order)
+        self.ps, self.cells = rows, cells
+        t2 = time.perf_counter()
+        self.timers["halo"] += t1 - t0
+        self.timers["neighbours"] += t2 - t1
+
+    def _evaluate(self):
+        """Pressure, wall and eddy-viscosity passes, late halo updates, force pass."""
+        ph, ps, cl = self.phys, self.ps, self.cells
+        t0 = time.perf_counter()
+        pressure_pass(ps.rho, ps.kind, ps.p, ph.rho0, self.b, ph.gamma, ph.p_background,
+                      not self.adami)
+        if self.adami:
+            generalised_wall_pass(ps.x, ps.v, ps.rho, ps.p, ps.kind, ps.owned, cl.cell, cl.ranges,
+                                  ph.h, self.kern, self.sig, ph.gx, ph.gy, ph.gz, ph.rho0,
+                                  self.b, ph.gamma, ph.p_background, ps.vw)
+            self._late_update(("p", "rho", "vw"))
+        if ph.les:
+            eddy_viscosity_pass(ps.x, ps.v, ps.vw, ps.rho, ps.mass, ps.kind, ps.owned, cl.cell,
+                                cl.ranges, ph.h, self.kern, self.sig, ph.cs, self.adami, ps.nu_t)
+            self._late_update(("nu_t",))
+        t1 = time.perf_counter()
+        acc = np.zeros((len(ps), 3))
+        drho = np.zeros(len(ps))
+        force_pass(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, cl.cell,
+                   cl.ranges, ph.dim, ph.h, self.kern, self.sig, ph.nu, DDT[ph.ddt], ph.delta,
+                   ph.c0, ph.rho0, self.b, ph.gamma, ph.gx, ph.gy, ph.gz, self.adami,
+                   ph.shifting, acc, drho, ps.shift)
+        t2 = time.perf_counter()
+        self.timers["strain"] += t1 - t0
+        self.timers["forces"] += t2 - t1
+        self.evaluations += 1
+        return acc, drho
+
+    def _late_update(self, names):
+        assert set(names) <= set(HALO_LATE)
+        t0 = time.perf_counter()
+        self.halo.update(self.ps, names)
+        self.timers["halo"] += time.perf_counter() - t0
+
+    def _next_dt(self):
+        ps = self.ps
+        amax, umax, numax, bad = rate_maxima(ps.a, ps.v, ps.nu_t, ps.kind, ps.owned)
+        amax, umax, numax, bad = self.comm.max([amax, umax, numax, bad])
+        if bad:
+            raise RunFailed(f"a velocity or acceleration is not finite at step {self.step}, "
+                            f"t = {self.t:.6g} s (the run blew up; try a smaller cfl or larger c0)")
+        self.umax = umax
+        self.nutmax = numax
+        return time_step(self.phys.cfl, self.phys.h, self.phys.c0, self.phys.nu, amax, umax, numax)
+
+    def _check_positions(self, owned):
+        """Collective check: every owned position finite and inside the domain."""
+        x = owned.x
+        bad = ~np.all(np.isfinite(x), axis=1)
+        for ax in range(self.phys.dim):
+            if not self.periodic[ax]:
+                bad |= (x[:, ax] < self.lo[ax]) | (x[:, ax] > self.hi[ax])
+        first = float(owned.id[bad].min()) if bad.any() else math.inf
+        lost = self.comm.min([first])[0]
+        if math.isfinite(lost):
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                log.error("particle %d is at %s, outside the domain %s..%s",
+                          int(owned.id[i]), owned.x[i].tolist(), self.lo.tolist(), self.hi.tolist())
+            raise RunFailed(f"particle {int(lost)} left the domain at step {self.step}, "
+                            f"t = {self.t:.6g} s")
+
+    # -- the step ------------------------------------------------------------------------------
+
+    def advance(self):
+        ps, dt = self.ps, self.dt
+        wall_density = not self.adami
+        t0 = time.perf_counter()
+        drift_predict(ps.x, ps.v, ps.rho, ps.a, ps.drho, ps.shift, ps.kind, ps.owned, dt,
+                      wall_density)
+        owned = ps.take(ps.owned, STATE)
+        self.halo.wrap(owned.x)
+        self._check_positions(owned)
+        self.timers["integrate"] += time.perf_counter() - t0
+        self._assemble(owned)
+        acc, drho = self._evaluate()
+        ps = self.ps
+        t0 = time.perf_counter()
+        correct(ps.v, ps.rho, ps.a, ps.drho, acc, drho, ps.kind, ps.owned, dt, wall_density,
+                self.phys.rho0)
+        self.t += dt
+        self.step += 1
+        self.dt = self._next_dt()
+        self.timers["integrate"] += time.perf_counter() - t0
+
+    # -- outputs -------------------------------------------------------------------------------
+
+    def attrs(self):
+        return {"time": self.t, "step": self.step, "dt": self.dt, "dim": self.phys.dim,
+                "case": self.case.name, "parameters": self.parameters_json(),
+                "version": __version__}
+
+    def parameters_json(self):
+        return json.dumps({"case": dataclasses.asdict(self.case.p),
+                           "run": dataclasses.asdict(self.run_opts),
+                           "physics": dataclasses.asdict(self.phys),
+                           "ranks": self.comm.size}, sort_keys=True)
+
+    def refresh_pressure(self):
+        """p from the corrected densities (the force pass saw the predicted ones)."""
+        ph, ps = self.phys, self.ps
+        pressure_pass(ps.rho, ps.kind, ps.p, ph.rho0, self.b, ph.gamma, ph.p_background,
+                      not self.adami)
+
+    def diagnostics(self):
+        """Global (particles, mass, kinetic energy, max|u|, max nu_t, imbalance)."""
+        ps = self.ps
+        o = ps.owned
+        fluid = o & (ps.kind == FLUID)
+        ke = 0.5 * float(np.sum(ps.mass[fluid] * np.sum(ps.v[fluid] ** 2, axis=1)))
+        n, mass, ke = self.comm.sum([float(np.count_nonzero(o)), float(np.sum(ps.mass[o])), ke])
+        return {"particles": int(n), "mass": mass, "kinetic_energy": ke, "max_u": self.umax,
+                "max_nu_t": self.nutmax, "imbalance": imbalance(self.comm, int(np.count_nonzero(o)))}
+
