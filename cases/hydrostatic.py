@@ -27,7 +27,7 @@ class Params:
     dim: int = param(2, choices=(2, 3), help="spatial dimensions")
     depth: float = param(1.0, "m", lo=0.0, lo_open=True, help="water depth")
     width: float = param(1.0, "m", lo=0.0, lo_open=True, help="tank width along x")
-    breadth: float = param(0.25, "m", lo=0.0, lo_open=True, help="periodic extent along y (3-D)")
+    breadth: float = param(0.5, "m", lo=0.0, lo_open=True, help="periodic extent along y (3-D)")
     dx: float = param(0.05, "m", lo=0.0, lo_open=True, help="particle spacing")
     g: float = param(9.81, "m/s^2", lo=0.0, help="gravity")
     c0: float = param(30.0, "m/s", lo=0.0, lo_open=True, help="speed of sound (>= 10 sqrt(g depth))")

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from .config import ConfigError
+
 
 @dataclass(frozen=True)
 class Grid:
@@ -37,7 +39,7 @@ class Grid:
             if periodic[ax]:
                 n = int(np.floor(length / support * (1.0 + 1e-12)))
                 if n < 3:
-                    raise ValueError(
+                    raise ConfigError(
                         f"periodic axis {'xyz'[ax]} is {length:g} m long; it must hold at "
                         f"least 3 kernel supports ({3 * support:g} m)")
                 size[ax] = length / n

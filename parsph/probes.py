@@ -1,6 +1,8 @@
 """Probes a case declares; sampled on every rank, reduced across ranks, written by rank 0.
 
-- Front(axis): the largest coordinate of any fluid particle along `axis` (m); a surge front.
+- Front(axis): the largest coordinate of any fluid particle along `axis` (m; or divided by
+  `scale`); a surge front.
+- Clock(name, factor): the time in a case's own units, t * factor.
 - PointProbe(name, point): Shepard-normalised fluid pressure (Pa) and velocity (m/s) at a
   point (parsph.physics.interpolation), and the fluid fraction there.
 - HeightGauge(name, x, y, z0, z1, step): water height (m) on a vertical line: the height
@@ -24,9 +26,24 @@ from .physics.interpolation import point_sums
 class Front:
     name: str = "front"
     axis: int = 0
+    scale: float = 0.0  # > 0: report (front / scale), dimensionless
 
     def columns(self):
-        return [f"{self.name} [m]"]
+        return [f"{self.name} [{'-' if self.scale > 0 else 'm'}]"]
+
+    def value(self, front):
+        return front / self.scale if self.scale > 0 else front
+
+
+@dataclass
+class Clock:
+    """Time in the units of the case: t * factor (e.g. T = t sqrt(2 g / a))."""
+
+    name: str
+    factor: float
+
+    def columns(self):
+        return [f"{self.name} [-]"]
 
 
 @dataclass
@@ -101,7 +118,7 @@ class Sampler:
     def columns(self):
         return [c for p in self.probes for c in p.columns()]
 
-    def sample(self, comm, ps, cells):
+    def sample(self, comm, ps, cells, t):
         """One row of values (the columns of every probe, in order)."""
         sums = np.zeros((len(self.points), 5))
         if len(self.points):
@@ -116,8 +133,10 @@ class Sampler:
         row, k, f = [], 0, 0
         for p in self.probes:
             if isinstance(p, Front):
-                row.append(float(front_values[f]))
+                row.append(p.value(float(front_values[f])))
                 f += 1
+            elif isinstance(p, Clock):
+                row.append(t * p.factor)
             else:
                 m = len(p.points())
                 row.extend(float(v) for v in p.values(sums[k:k + m]))

@@ -71,7 +71,7 @@ class Runner:
         if not self.sampler.probes:
             return
         sim.refresh_pressure()
-        self.probes.row([sim.t] + self.sampler.sample(sim.comm, sim.ps, sim.cells))
+        self.probes.row([sim.t] + self.sampler.sample(sim.comm, sim.ps, sim.cells, sim.t))
 
     def done(self):
         o, s = self.opts, self.sim

@@ -2,7 +2,9 @@
 neighbours of every owned particle (terms in continuity.py, momentum.py, shifting.py).
 
 Fluid rows get drho/dt, du/dt (including gravity) and the shifting displacement rate
-(m/s; multiplied by dt at the next drift). Dynamic-boundary wall rows get drho/dt from the
+(m/s; multiplied by dt at the next drift). The shifting speed is max(|u_a|, shift_u), with
+shift_u the global max |u| of the last step: Skillen's |u_a| alone vanishes at stagnation
+points, which is where particles cluster. Dynamic-boundary wall rows get drho/dt from the
 continuity equation only; generalised-boundary walls get nothing (their density comes from
 the wall pass). Density diffusion acts between fluid particles only.
 """
@@ -21,7 +23,7 @@ from .shifting import surface_threshold
 @nb.njit(cache=True, parallel=True)
 def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
                dim, h, kern, sig, nu0, ddt, delta, c0, rho0, b, gamma, gx, gy, gz,
-               adami, shift_a, acc, drho, shift):
+               adami, shift_a, shift_u, acc, drho, shift):
     n = x.shape[0]
     r2max = 4.0 * h * h
     eta2 = 0.01 * h * h
@@ -112,7 +114,7 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
         acc[a, 2] = az
         drho[a] = dr
         if shift_a > 0.0 and divr > surface_threshold(dim):
-            speed = math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2)
+            speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)
             coeff = -shift_a * h * speed
             shift[a, 0] = coeff * gc0
             shift[a, 1] = coeff * gc1

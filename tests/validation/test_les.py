@@ -1,0 +1,60 @@
+"""Smagorinsky model: nu_T = (Cs h)^2 |gamma| for a linear shear; Cs = 0 equals laminar."""
+
+import math
+
+import numpy as np
+
+from parsph import api
+from parsph.kernels import NAMES, sigma
+from parsph.neighbours import Grid, build
+from parsph.parallel.comm import Comm
+from parsph.parallel.decomposition import Slabs
+from parsph.parallel.halo import Halo
+from parsph.particles import Particles
+from parsph.geometry import lattice
+from parsph.physics.turbulence import eddy_viscosity_pass
+
+
+def test_eddy_viscosity_of_linear_shear():
+    dx, h, cs, gamma = 0.01, 0.013, 0.12, 3.0
+    lo, hi = np.zeros(3), np.array([0.3, 0.3, 0.0])
+    x = lattice(lo, hi, dx, 2)
+    v = np.zeros_like(x)
+    v[:, 0] = gamma * x[:, 1]
+    n = len(x)
+    ps = Particles(n, id=np.arange(n), x=x, v=v, rho=np.full(n, 1000.0),
+                   mass=np.full(n, 1000.0 * dx * dx))
+    grid = Grid.for_domain(lo, hi, (False, False, False), 2 * h, 2)
+    halo = Halo(Comm(), Slabs(0, np.array([0, grid.shape[0]]), False, 0, 1), grid, lo, hi,
+                (False, False, False))
+    rows = halo.build(ps)
+    order, cells = build(grid, rows.x, rows.id)
+    rows.permute(order)
+    kern = NAMES["wendland"]
+    eddy_viscosity_pass(rows.x, rows.v, rows.vw, rows.rho, rows.mass, rows.kind, rows.owned,
+                        cells.cell, cells.ranges, h, kern, sigma(kern, 2, h), cs, False, rows.nu_t)
+    interior = np.all((rows.x[:, :2] > 3 * h) & (rows.x[:, :2] < 0.3 - 3 * h), axis=1)
+    expected = (cs * h) ** 2 * gamma
+    err = np.max(np.abs(rows.nu_t[interior] / expected - 1))
+    print(f"linear shear: nu_T = {rows.nu_t[interior].mean():.6e} m^2/s, expected "
+          f"{expected:.6e}, max relative error {err:.2e} over {interior.sum()} particles")
+    assert err <= 0.01
+
+
+def test_cs_zero_equals_laminar(tmp_path):
+    a = api.run("dam_break_2d", tmp_path / "les", max_steps=40, les=True, cs=0.0, dx=0.08)["sim"]
+    b = api.run("dam_break_2d", tmp_path / "lam", max_steps=40, les=False, dx=0.08)["sim"]
+    ia, ib = np.argsort(a.ps.id[a.ps.owned]), np.argsort(b.ps.id[b.ps.owned])
+    for col in ("x", "v", "rho"):
+        va = getattr(a.ps, col)[a.ps.owned][ia]
+        vb = getattr(b.ps, col)[b.ps.owned][ib]
+        assert np.array_equal(va, vb), col
+    assert a.step == b.step == 40
+    print("LES with Cs = 0: positions, velocities and densities equal the laminar run bit for bit")
+
+
+def test_les_switches_on_eddy_viscosity(tmp_path):
+    sim = api.run("dam_break_2d", tmp_path / "les", max_steps=40, les=True, cs=0.12, dx=0.08)["sim"]
+    nut = sim.ps.nu_t[sim.ps.owned & (sim.ps.kind == 0)]
+    print(f"dam break with LES: max nu_T = {nut.max():.3e} m^2/s")
+    assert nut.max() > 0.0 and math.isfinite(nut.max())
