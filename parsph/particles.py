@@ -79,7 +79,10 @@ class Particles:
 
     @staticmethod
     def concatenate(parts):
-        """One set holding the rows of `parts` in order."""
+        """One set holding the rows of `parts` in order (the first part itself, uncopied,
+        when the others are empty)."""
+        if all(len(p) == 0 for p in parts[1:]):
+            return parts[0]
         cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in COLUMNS}
         cols["owned"] = np.concatenate([p.owned for p in parts])
         return Particles(len(cols["id"]), **cols)

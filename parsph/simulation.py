@@ -185,6 +185,8 @@ class Simulation:
         drift_predict(ps.x, ps.v, ps.rho, ps.a, ps.drho, ps.shift, ps.kind, ps.owned, dt,
                       wall_density)
         owned = ps.take(ps.owned, STATE)
+        del ps
+        self.ps = None  # free the old rows before the new ones are assembled
         self.halo.wrap(owned.x)
         self._check_positions(owned)
         self.timers["integrate"] += time.perf_counter() - t0

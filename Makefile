@@ -1,0 +1,34 @@
+# parsph: the two commands of the README, and their pieces.
+#   make demo   run the main job (a small dam break on 2 ranks), bootstrapping what is missing
+#   make test   run the test suite (serial, validation, and MPI on 2, 3 and 4 ranks)
+PY      := .venv/bin/python
+MPIRUN  := mpirun --oversubscribe
+export OMPI_ALLOW_RUN_AS_ROOT := 1
+export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
+export OMPI_MCA_btl_vader_single_copy_mechanism := none
+export NUMBA_NUM_THREADS ?= 1
+
+.PHONY: bootstrap demo test test-serial test-mpi bench clean
+
+bootstrap:
+	@bash scripts/bootstrap.sh
+
+demo: bootstrap
+	$(MPIRUN) -n 2 $(PY) -m parsph dam_break_2d --out output/demo --progress-every 5
+	@echo "demo output: output/demo (open output/demo/dam_break_2d.xdmf in ParaView)"
+
+test-serial: bootstrap
+	$(PY) -m pytest -q -p no:cacheprovider tests/unit tests/validation
+
+test-mpi: bootstrap
+	$(MPIRUN) -n 2 $(PY) -m pytest -q -p no:cacheprovider --with-mpi tests/mpi
+	$(MPIRUN) -n 3 $(PY) -m pytest -q -p no:cacheprovider --with-mpi tests/mpi
+	$(MPIRUN) -n 4 $(PY) -m pytest -q -p no:cacheprovider --with-mpi tests/mpi
+
+test: test-serial test-mpi
+
+bench: bootstrap
+	$(PY) -m parsph.bench --particles 100000 --steps 20
+
+clean:
+	rm -rf output .pytest_cache

@@ -1,0 +1,137 @@
+"""Benchmark: a 3-D box of water under gravity with walls, LES on, h = 1.3 dx.
+
+    python -m parsph.bench --particles N --steps S [--threads T] [--json]
+
+Prints particles, steps, force evaluations per step, particle-steps per second, neighbour
+interactions per second (pairs within the support, counted once per pair (a, b) and force
+evaluation), mean neighbours per particle, peak resident memory per particle (the growth of
+the peak RSS over the warmed-up interpreter, divided by the particle count) and the time
+per phase. A figure, not a test: timings on a shared machine are noisy.
+"""
+
+import argparse
+import json
+import math
+import resource
+import sys
+import time
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from .case import Case, Domain, Initial
+from .config import RunOptions, param
+from .geometry import hydrostatic_density, lattice, wall_layers
+from .neighbours import count_pairs
+from .parallel.comm import Comm
+from .particles import FLUID, WALL
+from .physics.model import Physics
+from .simulation import Simulation
+
+
+@dataclass
+class BoxParams:
+    particles: int = param(100000, lo=100, help="fluid particles")
+    t_end: float = param(1.0, "s", lo=0.0)
+    dx: float = param(0.0, "m", lo=0.0, help="derived from particles")
+
+
+class Box(Case):
+    """Water cube of side 1 m in a closed-bottom box, walls ceil(2h/dx) layers deep."""
+
+    Params = BoxParams
+    case_name = "bench"
+
+    def spacing(self):
+        return 1.0 / round(self.p.particles ** (1.0 / 3.0))
+
+    def physics(self):
+        return Physics(dim=3, dx=self.spacing(), h_over_dx=1.3, c0=30.0, nu=1e-6, gz=-9.81,
+                       les=True, cs=0.12, wall="dynamic", delta=0.1, ddt="fourtakas")
+
+    def domain(self):
+        m = 4 * self.spacing()
+        return Domain((-m, -m, -m), (1.0 + m, 1.0 + m, 1.5))
+
+    def particles(self):
+        dx = self.spacing()
+        fluid = lattice((0, 0, 0), (1, 1, 1), dx, 3)
+        walls = wall_layers((0, 0, 0), (1, 1, 1.1), dx, math.ceil(2.6), 3,
+                            [(True, True), (True, True), (True, False)])
+        x = np.concatenate([fluid, walls])
+        kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.uint8)
+        rho = hydrostatic_density(np.clip(1.0 - x[:, 2], 0.0, None), 1000.0, 30.0, 7.0, 9.81)
+        return Initial(x=x, v=np.zeros_like(x), rho=rho, mass=np.full(len(x), 1000.0 * dx ** 3),
+                       kind=kind)
+
+
+def rss_now():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize()
+
+
+def peak_rss():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def run(particles, steps, comm):
+    warm = Simulation(Box(BoxParams(particles=1000)), RunOptions(), comm, "/tmp")
+    warm.start()
+    warm.advance()
+    del warm
+    base = max(rss_now(), 0)
+    sim = Simulation(Box(BoxParams(particles=particles)), RunOptions(), comm, "/tmp")
+    sim.start()
+    sim.timers = dict.fromkeys(sim.timers, 0.0)
+    sim.evaluations = 0
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        sim.advance()
+    wall = time.perf_counter() - t0
+    ps, cl = sim.ps, sim.cells
+    pairs = count_pairs(ps.x, ps.owned, cl.cell, cl.ranges, 2 * sim.phys.h)
+    local = [float(ps.owned.sum()), float(pairs.sum())]
+    n, npairs = comm.sum(local)
+    evals = sim.evaluations / steps
+    mem = comm.max([(peak_rss() - base) / max(ps.owned.sum(), 1)])[0]
+    return {
+        "particles": int(n),
+        "ranks": comm.size,
+        "threads": numba.get_num_threads(),
+        "steps": steps,
+        "force_evaluations_per_step": evals,
+        "particle_steps_per_s": n * steps / wall,
+        "particle_evaluations_per_s": n * evals * steps / wall,
+        "interactions_per_s": npairs * evals * steps / wall,
+        "neighbours_mean": npairs / n,
+        "bytes_per_particle": mem,
+        "wall_s": wall,
+        "phases": {k: v for k, v in sim.timers.items()},
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m parsph.bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--particles", type=int, default=100000)
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--threads", type=int, default=1, help="numba threads per rank")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    args = ap.parse_args(argv)
+    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
+    comm = Comm()
+    res = run(args.particles, args.steps, comm)
+    if comm.is_root:
+        if args.json:
+            sys.stdout.write(json.dumps(res) + "\n")
+        else:
+            for k, v in res.items():
+                if k == "phases":
+                    sys.stdout.write("phases (s): " + ", ".join(f"{p} {t:.3f}" for p, t in v.items()) + "\n")
+                else:
+                    sys.stdout.write(f"{k}: {v:.4g}\n" if isinstance(v, float) else f"{k}: {v}\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
