@@ -18,12 +18,12 @@ demo: bootstrap
 	@echo "demo output: output/demo (open output/demo/dam_break_2d.xdmf in ParaView)"
 
 test-serial: bootstrap
-	$(PY) -m pytest -q -p no:cacheprovider tests/unit tests/validation
+	$(PY) -m pytest -q --color=no -p no:cacheprovider tests/unit tests/validation
 
 test-mpi: bootstrap
-	$(MPIRUN) -n 2 $(PY) -m pytest -q -p no:cacheprovider --with-mpi tests/mpi
-	$(MPIRUN) -n 3 $(PY) -m pytest -q -p no:cacheprovider --with-mpi tests/mpi
-	$(MPIRUN) -n 4 $(PY) -m pytest -q -p no:cacheprovider --with-mpi tests/mpi
+	$(MPIRUN) -n 2 scripts/rank0-output.sh $(PY) -m pytest -q --color=no -p no:cacheprovider --with-mpi tests/mpi
+	$(MPIRUN) -n 3 scripts/rank0-output.sh $(PY) -m pytest -q --color=no -p no:cacheprovider --with-mpi tests/mpi
+	$(MPIRUN) -n 4 scripts/rank0-output.sh $(PY) -m pytest -q --color=no -p no:cacheprovider --with-mpi tests/mpi
 
 test: test-serial test-mpi
 

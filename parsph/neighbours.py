@@ -101,6 +101,15 @@ def build(grid, x, ids):
     return order, CellList(lo, dims, lin_sorted, start, ranges)
 
 
+@nb.njit(cache=True, inline="always")
+def separation(x, a, b):
+    """(r_ab components, |r_ab|^2) of rows a and b of positions x (n, 3)."""
+    rx = x[a, 0] - x[b, 0]
+    ry = x[a, 1] - x[b, 1]
+    rz = x[a, 2] - x[b, 2]
+    return rx, ry, rz, rx * rx + ry * ry + rz * rz
+
+
 @nb.njit(cache=True)
 def _neighbour_ranges(start, dims, ranges):
     nx, ny, nz = dims[0], dims[1], dims[2]
@@ -138,10 +147,7 @@ def count_pairs(x, owned, cell, ranges, radius):
         m = 0
         for k in range(9):
             for b in range(ranges[c, k, 0], ranges[c, k, 1]):
-                dx = x[a, 0] - x[b, 0]
-                dy = x[a, 1] - x[b, 1]
-                dz = x[a, 2] - x[b, 2]
-                r2 = dx * dx + dy * dy + dz * dz
+                r2 = separation(x, a, b)[3]
                 if r2 < r2max and b != a:
                     m += 1
         out[a] = m
@@ -160,10 +166,7 @@ def fill_pairs(x, owned, cell, ranges, radius, offsets, ids, out):
         m = offsets[a]
         for k in range(9):
             for b in range(ranges[c, k, 0], ranges[c, k, 1]):
-                dx = x[a, 0] - x[b, 0]
-                dy = x[a, 1] - x[b, 1]
-                dz = x[a, 2] - x[b, 2]
-                r2 = dx * dx + dy * dy + dz * dz
+                r2 = separation(x, a, b)[3]
                 if r2 < r2max and b != a:
                     out[m] = ids[b]
                     m += 1

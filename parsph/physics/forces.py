@@ -14,6 +14,7 @@ import math
 import numba as nb
 
 from ..kernels import dw
+from ..neighbours import separation
 from ..particles import FLUID, WALL
 from .continuity import DDT_NONE, diffusion_term, divergence_term
 from .momentum import pressure_factor, viscous_factor
@@ -46,10 +47,7 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
                     for f in range(ranges[c, k, 0], ranges[c, k, 1]):
                         if kind[f] != FLUID:
                             continue
-                        rx = x[a, 0] - x[f, 0]
-                        ry = x[a, 1] - x[f, 1]
-                        rz = x[a, 2] - x[f, 2]
-                        r2 = rx * rx + ry * ry + rz * rz
+                        rx, ry, rz, r2 = separation(x, a, f)
                         if r2 >= r2max:
                             continue
                         r = math.sqrt(r2)
@@ -70,10 +68,7 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
         divr = 0.0
         for k in range(9):
             for j in range(ranges[c, k, 0], ranges[c, k, 1]):
-                rx = x[a, 0] - x[j, 0]
-                ry = x[a, 1] - x[j, 1]
-                rz = x[a, 2] - x[j, 2]
-                r2 = rx * rx + ry * ry + rz * rz
+                rx, ry, rz, r2 = separation(x, a, j)
                 if r2 >= r2max or r2 == 0.0:
                     continue
                 r = math.sqrt(r2)

@@ -18,6 +18,7 @@ import math
 import numba as nb
 
 from ..kernels import dw
+from ..neighbours import separation
 from ..particles import FLUID, WALL
 
 
@@ -56,10 +57,7 @@ def eddy_viscosity_pass(x, v, vw, rho, mass, kind, owned, cell, ranges,
         c = cell[a]
         for k in range(9):
             for b in range(ranges[c, k, 0], ranges[c, k, 1]):
-                rx = x[a, 0] - x[b, 0]
-                ry = x[a, 1] - x[b, 1]
-                rz = x[a, 2] - x[b, 2]
-                r2 = rx * rx + ry * ry + rz * rz
+                rx, ry, rz, r2 = separation(x, a, b)
                 if r2 >= r2max or r2 == 0.0:
                     continue
                 r = math.sqrt(r2)

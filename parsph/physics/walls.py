@@ -18,6 +18,7 @@ import math
 import numba as nb
 
 from ..kernels import w
+from ..neighbours import separation
 from ..particles import FLUID, WALL
 from .eos import tait_density
 
@@ -41,10 +42,7 @@ def generalised_wall_pass(x, v, rho, p, kind, owned, cell, ranges, h, kern, sig,
             for f in range(ranges[c, k, 0], ranges[c, k, 1]):
                 if kind[f] != FLUID:
                     continue
-                rx = x[a, 0] - x[f, 0]
-                ry = x[a, 1] - x[f, 1]
-                rz = x[a, 2] - x[f, 2]
-                r2 = rx * rx + ry * ry + rz * rz
+                rx, ry, rz, r2 = separation(x, a, f)
                 if r2 >= r2max:
                     continue
                 wf = w(math.sqrt(r2), h, kern, sig)

@@ -1,0 +1,52 @@
+"""A run that fails says why and exits with status 3."""
+
+import subprocess
+import sys
+import textwrap
+
+CASE = textwrap.dedent('''
+    """A jet of particles shot through the open end of a closed domain (a failing run)."""
+    from dataclasses import dataclass
+
+    import numpy as np
+
+    from parsph.case import Case, Domain, Initial
+    from parsph.config import param
+    from parsph.geometry import lattice
+    from parsph.physics.model import Physics
+
+
+    @dataclass
+    class Params:
+        dx: float = param(0.05, "m", lo=0.0, lo_open=True)
+        speed: float = param(50.0, "m/s")
+        t_end: float = param(1.0, "s", lo=0.0)
+
+
+    class Jet(Case):
+        Params = Params
+
+        def physics(self):
+            return Physics(dim=2, dx=self.p.dx, c0=500.0)
+
+        def domain(self):
+            return Domain((0.0, 0.0, 0.0), (1.0, 1.0, 0.0))
+
+        def particles(self):
+            x = lattice((0.3, 0.3, 0.0), (0.7, 0.7, 0.0), self.p.dx, 2)
+            v = np.zeros_like(x)
+            v[:, 0] = self.p.speed
+            n = len(x)
+            return Initial(x=x, v=v, rho=np.full(n, 1000.0), mass=np.full(n, 1000.0 * self.p.dx ** 2),
+                           kind=np.zeros(n, dtype=np.uint8))
+''')
+
+
+def test_particle_leaving_the_domain_exits_3(tmp_path):
+    path = tmp_path / "jet.py"
+    path.write_text(CASE)
+    r = subprocess.run([sys.executable, "-m", "parsph", str(path), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=120)
+    print(r.stderr.strip().splitlines()[-1])
+    assert r.returncode == 3
+    assert "left the domain" in r.stderr
