@@ -35,6 +35,7 @@ class Params:
     shifting: float = param(2.0, lo=0.0, hi=10.0, help="particle shifting coefficient A (0: off)")
     delta: float = param(0.1, lo=0.0, hi=1.0, help="density diffusion coefficient")
     les: bool = param(False, help="Smagorinsky model on/off")
+    renormalise: bool = param(True, help="corrected velocity divergence in continuity")
     t_end: float = param(1.0, "s", lo=0.0, help="end time")
 
 
@@ -55,7 +56,8 @@ class TaylorGreen(Case):
         p = self.p
         return Physics(dim=2, dx=self.spacing(), h_over_dx=p.h_over_dx, c0=p.c0,
                        nu=p.u0 * p.length / p.re, p_background=p.p_background, les=p.les,
-                       delta=p.delta, ddt="molteni", shifting=p.shifting)
+                       delta=p.delta, ddt="molteni", shifting=p.shifting,
+                       renormalise=p.renormalise)
 
     def domain(self):
         return Domain((0.0, 0.0, 0.0), (self.p.length, self.p.length, 0.0), (True, True, False))

@@ -135,7 +135,7 @@ class Simulation:
         force_pass(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, cl.cell,
                    cl.ranges, ph.dim, ph.h, self.kern, self.sig, ph.nu, DDT[ph.ddt], ph.delta,
                    ph.c0, ph.rho0, self.b, ph.gamma, ph.gx, ph.gy, ph.gz, self.adami,
-                   ph.shifting, self.umax, acc, drho, ps.shift)
+                   ph.shifting, self.umax, ph.renormalise, acc, drho, ps.shift)
         t2 = time.perf_counter()
         self.timers["strain"] += t1 - t0
         self.timers["forces"] += t2 - t1

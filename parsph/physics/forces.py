@@ -21,10 +21,40 @@ from .momentum import pressure_factor, viscous_factor
 from .shifting import surface_threshold
 
 
+@nb.njit(cache=True, inline="always")
+def correction_matrix(x, rho, mass, ranges, c, a, h, kern, sig, dim):
+    """Bonet & Lok (1999) gradient correction L = M^-1, M_jk = -sum_b V_b r_j r_k W'/r,
+    as its 6 symmetric components; the identity where M is near singular."""
+    r2max = 4.0 * h * h
+    m00 = m01 = m02 = m11 = m12 = m22 = 0.0
+    for k in range(9):
+        for b in range(ranges[c, k, 0], ranges[c, k, 1]):
+            rx, ry, rz, r2 = separation(x, a, b)
+            if r2 >= r2max or r2 == 0.0:
+                continue
+            r = math.sqrt(r2)
+            f = mass[b] / rho[b] * dw(r, h, kern, sig) / r
+            m00 -= f * rx * rx
+            m01 -= f * rx * ry
+            m02 -= f * rx * rz
+            m11 -= f * ry * ry
+            m12 -= f * ry * rz
+            m22 -= f * rz * rz
+    if dim == 2:
+        m22 = 1.0
+    det = (m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02)
+           + m02 * (m01 * m12 - m11 * m02))
+    if not det > 1e-3 * m00 * m11 * m22:
+        return 1.0, 0.0, 0.0, 1.0, 0.0, 1.0
+    return ((m11 * m22 - m12 * m12) / det, (m02 * m12 - m01 * m22) / det,
+            (m01 * m12 - m02 * m11) / det, (m00 * m22 - m02 * m02) / det,
+            (m01 * m02 - m00 * m12) / det, (m00 * m11 - m01 * m01) / det)
+
+
 @nb.njit(cache=True, parallel=True)
 def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
                dim, h, kern, sig, nu0, ddt, delta, c0, rho0, b, gamma, gx, gy, gz,
-               adami, shift_a, shift_u, acc, drho, shift):
+               adami, shift_a, shift_u, renorm, acc, drho, shift):
     n = x.shape[0]
     r2max = 4.0 * h * h
     eta2 = 0.01 * h * h
@@ -66,6 +96,11 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
         dr = 0.0
         gc0 = gc1 = gc2 = 0.0
         divr = 0.0
+        l00 = l11 = l22 = 1.0
+        l01 = l02 = l12 = 0.0
+        if renorm:
+            l00, l01, l02, l11, l12, l22 = correction_matrix(x, rho, mass, ranges, c, a, h, kern,
+                                                             sig, dim)
         for k in range(9):
             for j in range(ranges[c, k, 0], ranges[c, k, 1]):
                 rx, ry, rz, r2 = separation(x, a, j)
@@ -78,8 +113,11 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
                 vb = mb / rho_b
                 wall_b = kind[j] == WALL
                 # continuity uses the neighbour's own velocity (prescribed on walls)
+                cx = l00 * rx + l01 * ry + l02 * rz
+                cy = l01 * rx + l11 * ry + l12 * rz
+                cz = l02 * rx + l12 * ry + l22 * rz
                 dr += divergence_term(mb, v[a, 0] - v[j, 0], v[a, 1] - v[j, 1],
-                                      v[a, 2] - v[j, 2], rx, ry, rz, dw_r)
+                                      v[a, 2] - v[j, 2], cx, cy, cz, dw_r)
                 if ddt != DDT_NONE and not wall_b:
                     gdotr = gx * rx + gy * ry + gz * rz
                     dr += diffusion_term(ddt, ddt_coeff, vb, rho_a, rho_b, gdotr, r2, eta2,

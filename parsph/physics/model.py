@@ -30,6 +30,7 @@ class Physics:
                      help="density diffusion term")
     wall: str = param("dynamic", choices=("dynamic", "adami"), help="boundary treatment")
     cfl: float = param(0.2, "-", lo=0.0, hi=1.0, lo_open=True, help="time-step safety factor")
+    renormalise: bool = param(False, help="Bonet-Lok corrected velocity divergence in continuity")
     shifting: float = param(0.0, "-", lo=0.0, hi=10.0,
                             help="particle shifting coefficient A (0: off)")
 
