@@ -18,8 +18,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import hydrostatic_density, lattice, wall_layers
-from parsph.particles import FLUID, WALL
+from parsph.geometry import combine, hydrostatic_density, lattice, wall_layers
 from parsph.physics.model import Physics
 from parsph.probes import Clock, Front
 
@@ -64,18 +63,17 @@ class DamBreak2D(Case):
         m = (self.layers() + 1) * p.dx
         return Domain((-m, -m, 0.0), (p.length + m, 2.0 * p.height + m, 0.0))
 
-    def particles(self):
+    def particles(self, region=None):
         p = self.p
-        fluid = lattice((0.0, 0.0, 0.0), (p.a, p.height, 0.0), p.dx, 2)
+        fluid = lattice((0.0, 0.0, 0.0), (p.a, p.height, 0.0), p.dx, 2, region)
         walls = wall_layers((0.0, 0.0, 0.0), (p.length, 1.2 * p.height, 0.0), p.dx,
-                            self.layers(), 2, [(True, True), (True, False)])
-        x = np.concatenate([fluid, walls])
-        kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.uint8)
-        depth = np.where(kind == FLUID, p.height - x[:, 1], np.maximum(p.height - x[:, 1], 0.0)
-                         * (x[:, 0] < p.a))
-        rho = hydrostatic_density(np.maximum(depth, 0.0), 1000.0, p.c0, 7.0, G)
+                            self.layers(), 2, [(True, True), (True, False)], region)
+        x, ids, kind = combine(fluid, walls)
+        # hydrostatic density in the column, and in the walls beneath and beside it
+        depth = np.where(x[:, 0] < p.a, np.maximum(p.height - x[:, 1], 0.0), 0.0)
+        rho = hydrostatic_density(depth, 1000.0, p.c0, 7.0, G)
         mass = np.full(len(x), 1000.0 * p.dx ** 2)
-        return Initial(x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
 
     def probes(self):
         p = self.p

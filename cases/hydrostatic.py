@@ -16,8 +16,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import hydrostatic_density, lattice, wall_layers
-from parsph.particles import FLUID, WALL
+from parsph.geometry import combine, hydrostatic_density, lattice, wall_layers
 from parsph.physics.model import Physics
 from parsph.probes import HeightGauge, PointProbe
 
@@ -72,20 +71,19 @@ class Hydrostatic(Case):
         periodic = (False, p.dim == 3, False)
         return Domain(tuple(lo), tuple(hi), periodic)
 
-    def particles(self):
+    def particles(self, region=None):
         p, up = self.p, self.up()
         lo, hi = self._box()
-        fluid = lattice(lo, hi, p.dx, p.dim)
+        fluid = lattice(lo, hi, p.dx, p.dim, region)
         wall_top = list(hi)
         wall_top[up] = p.depth + 4 * p.dx  # side walls a little above the water
         closed = [(True, True), (False, False), (True, False)] if p.dim == 3 else \
             [(True, True), (True, False)]
-        walls = wall_layers(lo, wall_top, p.dx, self.layers(), p.dim, closed)
-        x = np.concatenate([fluid, walls])
-        kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.uint8)
+        walls = wall_layers(lo, wall_top, p.dx, self.layers(), p.dim, closed, region)
+        x, ids, kind = combine(fluid, walls)
         rho = hydrostatic_density(np.maximum(p.depth - x[:, up], 0.0), 1000.0, p.c0, 7.0, p.g)
         mass = np.full(len(x), 1000.0 * p.dx ** p.dim)
-        return Initial(x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
 
     def probes(self):
         p = self.p

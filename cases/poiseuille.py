@@ -17,8 +17,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import lattice, wall_layers
-from parsph.particles import FLUID, WALL
+from parsph.geometry import combine, lattice, wall_layers
 from parsph.physics.model import Physics
 
 
@@ -65,13 +64,12 @@ class Poiseuille(Case):
         hi[1] += margin
         return Domain(tuple(lo), tuple(hi), (True, False, self.p.dim == 3))
 
-    def particles(self):
+    def particles(self, region=None):
         p = self.p
         lo, hi = self._box()
-        fluid = lattice(lo, hi, p.dx, p.dim)
+        fluid = lattice(lo, hi, p.dx, p.dim, region)
         closed = [(False, False), (True, True), (False, False)][:p.dim]
-        walls = wall_layers(lo, hi, p.dx, math.ceil(2 * p.h_over_dx), p.dim, closed)
-        x = np.concatenate([fluid, walls])
-        kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.uint8)
+        walls = wall_layers(lo, hi, p.dx, math.ceil(2 * p.h_over_dx), p.dim, closed, region)
+        x, ids, kind = combine(fluid, walls)
         rho = np.full(len(x), 1000.0)
-        return Initial(x=x, v=np.zeros_like(x), rho=rho, mass=rho * p.dx ** p.dim, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=rho * p.dx ** p.dim, kind=kind)

@@ -62,10 +62,11 @@ class TaylorGreen(Case):
     def domain(self):
         return Domain((0.0, 0.0, 0.0), (self.p.length, self.p.length, 0.0), (True, True, False))
 
-    def particles(self):
+    def particles(self, region=None):
         p = self.p
         dx = self.spacing()
-        x = lattice((0.0, 0.0, 0.0), (p.length, p.length, 0.0), dx, 2)
+        pts = lattice((0.0, 0.0, 0.0), (p.length, p.length, 0.0), dx, 2, region)
+        x = pts.x
         k = 2.0 * math.pi / p.length
         v = np.zeros_like(x)
         v[:, 0] = -p.u0 * np.cos(k * x[:, 0]) * np.sin(k * x[:, 1])
@@ -75,7 +76,8 @@ class TaylorGreen(Case):
         b = rho0 * p.c0 ** 2 / 7.0
         rho = rho0 * (pressure / b + 1.0) ** (1.0 / 7.0)
         mass = np.full(len(x), rho0 * dx * dx)
-        return Initial(x=x, v=v, rho=rho, mass=mass, kind=np.full(len(x), FLUID, dtype=np.uint8))
+        return Initial(id=pts.index, x=x, v=v, rho=rho, mass=mass,
+                       kind=np.full(len(x), FLUID, dtype=np.uint8))
 
     def probes(self):
         return [Front("x_max", axis=0)]

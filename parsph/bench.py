@@ -1,6 +1,10 @@
 """Benchmark: a 3-D box of water under gravity with walls, LES on, h = 1.3 dx.
 
     python -m parsph.bench --particles N --steps S [--threads T] [--json]
+    mpirun -n P python -m parsph.bench --case dam_break --dx D --steps S [--json]
+
+The second form times a case from cases/ (the 3-D dam break: walls, box, water moving
+across slabs) on P ranks, after `--skip` steps to let the flow start.
 
 Prints particles, steps, force evaluations per step, particle-steps per second, neighbour
 interactions per second (pairs within the support, counted once per pair (a, b) and force
@@ -20,12 +24,12 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from . import case as case_mod
 from .case import Case, Domain, Initial
-from .config import RunOptions, param
-from .geometry import hydrostatic_density, lattice, wall_layers
+from .config import RunOptions, param, resolve
+from .geometry import combine, hydrostatic_density, lattice, wall_layers
 from .neighbours import count_pairs
 from .parallel.comm import Comm
-from .particles import FLUID, WALL
 from .physics.model import Physics
 from .simulation import Simulation
 
@@ -54,15 +58,15 @@ class Box(Case):
         m = 4 * self.spacing()
         return Domain((-m, -m, -m), (1.0 + m, 1.0 + m, 1.5))
 
-    def particles(self):
+    def particles(self, region=None):
         dx = self.spacing()
-        fluid = lattice((0, 0, 0), (1, 1, 1), dx, 3)
+        fluid = lattice((0, 0, 0), (1, 1, 1), dx, 3, region)
         walls = wall_layers((0, 0, 0), (1, 1, 1.1), dx, math.ceil(2.6), 3,
-                            [(True, True), (True, True), (True, False)])
-        x = np.concatenate([fluid, walls])
-        kind = np.concatenate([np.full(len(fluid), FLUID), np.full(len(walls), WALL)]).astype(np.uint8)
+                            [(True, True), (True, True), (True, False)], region)
+        x, ids, kind = combine(fluid, walls)
         rho = hydrostatic_density(np.clip(1.0 - x[:, 2], 0.0, None), 1000.0, 30.0, 7.0, 9.81)
-        return Initial(x=x, v=np.zeros_like(x), rho=rho, mass=np.full(len(x), 1000.0 * dx ** 3),
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho,
+                       mass=np.full(len(x), 1000.0 * dx ** 3),
                        kind=kind)
 
 
@@ -75,14 +79,24 @@ def peak_rss():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
-def run(particles, steps, comm):
-    warm = Simulation(Box(BoxParams(particles=1000)), RunOptions(), comm, "/tmp")
+def make_case(name, particles, dx):
+    if name == "box":
+        return Box(BoxParams(particles=particles))
+    cls = case_mod.load(name)
+    return cls(resolve(cls.Params, {"dx": repr(dx)} if dx else {}))
+
+
+def run(particles, steps, comm, case="box", dx=0.0, skip=0):
+    warm = Simulation(make_case(case, 1000, 0.08 if case != "box" else 0.0), RunOptions(), comm,
+                      "/tmp")
     warm.start()
     warm.advance()
     del warm
     base = max(rss_now(), 0)
-    sim = Simulation(Box(BoxParams(particles=particles)), RunOptions(), comm, "/tmp")
+    sim = Simulation(make_case(case, particles, dx), RunOptions(), comm, "/tmp")
     sim.start()
+    for _ in range(skip):
+        sim.advance()
     sim.timers = dict.fromkeys(sim.timers, 0.0)
     sim.evaluations = 0
     t0 = time.perf_counter()
@@ -95,7 +109,9 @@ def run(particles, steps, comm):
     n, npairs = comm.sum(local)
     evals = sim.evaluations / steps
     mem = comm.max([(peak_rss() - base) / max(ps.owned.sum(), 1)])[0]
+    halo_max = comm.max([sim.timers["halo"]])[0]
     return {
+        "case": case,
         "particles": int(n),
         "ranks": comm.size,
         "threads": numba.get_num_threads(),
@@ -107,6 +123,7 @@ def run(particles, steps, comm):
         "neighbours_mean": npairs / n,
         "bytes_per_particle": mem,
         "wall_s": wall,
+        "halo_migration_share": halo_max / wall,
         "phases": {k: v for k, v in sim.timers.items()},
     }
 
@@ -116,11 +133,14 @@ def main(argv=None):
     ap.add_argument("--particles", type=int, default=100000)
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--threads", type=int, default=1, help="numba threads per rank")
+    ap.add_argument("--case", default="box", help="box (default) or a case name, e.g. dam_break")
+    ap.add_argument("--dx", type=float, default=0.0, help="particle spacing of --case (m)")
+    ap.add_argument("--skip", type=int, default=0, help="untimed steps before timing")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
     numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
     comm = Comm()
-    res = run(args.particles, args.steps, comm)
+    res = run(args.particles, args.steps, comm, args.case, args.dx, args.skip)
     if comm.is_root:
         if args.json:
             sys.stdout.write(json.dumps(res) + "\n")

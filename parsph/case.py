@@ -31,9 +31,10 @@ class Domain:
 
 @dataclass
 class Initial:
-    """Initial particles, every rank's identical copy: positions (n, 3), velocities (n, 3),
-    densities, masses and kinds (parsph.particles.FLUID / WALL)."""
+    """Initial particles of a region: global ids (unique, the same whatever the region),
+    positions (n, 3), velocities (n, 3), densities, masses and kinds (FLUID / WALL)."""
 
+    id: np.ndarray
     x: np.ndarray
     v: np.ndarray
     rho: np.ndarray
@@ -42,7 +43,7 @@ class Initial:
 
     def __post_init__(self):
         n = len(self.x)
-        for name in ("v", "rho", "mass", "kind"):
+        for name in ("id", "v", "rho", "mass", "kind"):
             if len(getattr(self, name)) != n:
                 raise ValueError(f"initial {name} has {len(getattr(self, name))} rows, x has {n}")
 
@@ -68,7 +69,9 @@ class Case:
     def domain(self):
         raise NotImplementedError
 
-    def particles(self):
+    def particles(self, region=None):
+        """Initial particles inside `region` (pass it on to the parsph.geometry generators);
+        None means all of them."""
         raise NotImplementedError
 
     def probes(self):

@@ -1,45 +1,110 @@
-"""Particle generation on regular lattices, for the files in cases/ (numpy only)."""
+"""Particle generation on regular lattices, for the files in cases/ (numpy only).
+
+Every generator returns `Points`: positions and a unique, deterministic index of every
+point in the generator's full lattice. With a `region` (the slab a rank is about to own,
+given by the set-up code, never by the case) only the points inside it are made, so that a
+rank's memory at start-up is N/P, and their indices are the same as in the full set.
+`combine` turns several blocks into one set with globally unique ids.
+"""
+
+from dataclasses import dataclass
 
 import numpy as np
 
+from .particles import FLUID, WALL
 
-def lattice(lo, hi, dx, dim):
-    """Points of a cell-centred lattice of spacing dx filling the box [lo, hi] (m), as an
-    (n, 3) array ordered x fastest; in 2-D the third coordinate is 0."""
+
+@dataclass
+class Points:
+    """Positions x (n, 3), index within the block's full lattice, size of that index space,
+    and particle kind."""
+
+    x: np.ndarray
+    index: np.ndarray
+    size: int
+    kind: int = FLUID
+
+
+@dataclass
+class Region:
+    """Points whose global cell coordinate along `axis` lies in [lo, hi) on `grid`."""
+
+    grid: object
+    axis: int
+    lo: int
+    hi: int
+
+    def mask(self, coord):
+        """Mask of coordinates (m) along the axis that fall inside the region."""
+        c = np.floor((coord - self.grid.origin[self.axis]) / self.grid.size[self.axis])
+        return (c >= self.lo) & (c < self.hi)
+
+
+def _product(axes, dim, region, kind):
+    """Points of the product of per-axis coordinate arrays, x fastest, within region."""
+    axes = list(axes) + [np.zeros(1)] * (3 - len(axes))
+    shape = [len(a) for a in axes]
+    size = int(np.prod(shape))
+    keep = [np.arange(n) for n in shape]
+    if region is not None and region.axis < dim:
+        keep[region.axis] = np.flatnonzero(region.mask(axes[region.axis]))
+    k, j, i = np.meshgrid(keep[2], keep[1], keep[0], indexing="ij")
+    i, j, k = i.ravel(), j.ravel(), k.ravel()
+    x = np.column_stack([axes[0][i], axes[1][j], axes[2][k]])
+    index = (i + shape[0] * (j + shape[1] * k)).astype(np.int64)
+    return Points(x, index, size, kind)
+
+
+def lattice(lo, hi, dx, dim, region=None, kind=FLUID):
+    """Cell-centred lattice of spacing dx filling the box [lo, hi] (m); in 2-D z = 0."""
     axes = []
     for ax in range(dim):
         n = int(np.floor((hi[ax] - lo[ax]) / dx + 1e-9))
         axes.append(lo[ax] + dx * (np.arange(n) + 0.5))
-    if dim == 2:
-        axes.append(np.zeros(1))
-    z, y, x = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")
-    return np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    return _product(axes, dim, region, kind)
 
 
 def inside(points, lo, hi, dim):
-    """Mask of points within the box [lo, hi] along the first dim axes."""
+    """Mask of points strictly within the box [lo, hi] along the first dim axes."""
     m = np.ones(len(points), dtype=bool)
     for ax in range(dim):
         m &= (points[:, ax] > lo[ax]) & (points[:, ax] < hi[ax])
     return m
 
 
-def wall_layers(inner_lo, inner_hi, dx, layers, dim, closed=None):
-    """Boundary particles `layers` deep around the box [inner_lo, inner_hi], on the lattice of
-    the fluid (so that wall and fluid particles are dx apart across the wall). `closed` is a
-    per-axis pair (low side, high side) of booleans; an open side (e.g. the top of a tank,
-    or a periodic axis) gets no wall."""
+def wall_layers(inner_lo, inner_hi, dx, layers, dim, closed=None, region=None):
+    """Boundary particles `layers` deep around the box [inner_lo, inner_hi]: along each axis
+    they sit at dx/2, 3dx/2, ... outside the inner faces, and between the faces on a lattice
+    whose spacing is dx stretched to fit the box exactly, so that fluid and wall particles
+    are about dx apart across every wall. `closed` is a per-axis pair (low side, high side);
+    an open side (the top of a tank, a periodic axis) gets no wall."""
     closed = closed or [(True, True)] * dim
-    lo = np.array(inner_lo, dtype=float)
-    hi = np.array(inner_hi, dtype=float)
-    outer_lo, outer_hi = lo.copy(), hi.copy()
+    axes = []
     for ax in range(dim):
+        lo, hi = float(inner_lo[ax]), float(inner_hi[ax])
+        n = max(1, int(round((hi - lo) / dx)))
+        step = (hi - lo) / n
+        parts = [lo + step * (np.arange(n) + 0.5)]
         if closed[ax][0]:
-            outer_lo[ax] -= layers * dx
+            parts.insert(0, lo - dx * (np.arange(layers)[::-1] + 0.5))
         if closed[ax][1]:
-            outer_hi[ax] += layers * dx
-    pts = lattice(outer_lo, outer_hi, dx, dim)
-    return pts[~inside(pts, lo - 1e-12, hi + 1e-12, dim)]
+            parts.append(hi + dx * (np.arange(layers) + 0.5))
+        axes.append(np.concatenate(parts))
+    pts = _product(axes, dim, region, WALL)
+    keep = ~inside(pts.x, inner_lo, inner_hi, dim)
+    return Points(pts.x[keep], pts.index[keep], pts.size, WALL)
+
+
+def combine(*blocks):
+    """(positions, global ids, kinds) of several blocks; ids are block offset + index."""
+    offset = 0
+    xs, ids, kinds = [], [], []
+    for b in blocks:
+        xs.append(b.x)
+        ids.append(b.index + offset)
+        kinds.append(np.full(len(b.x), b.kind, dtype=np.uint8))
+        offset += b.size
+    return np.concatenate(xs), np.concatenate(ids), np.concatenate(kinds)
 
 
 def hydrostatic_density(depth, rho0, c0, gamma, g):

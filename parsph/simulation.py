@@ -18,8 +18,11 @@ from . import __version__
 from .integrator import correct, drift_predict, rate_maxima, time_step
 from .kernels import NAMES as KERNELS
 from .kernels import sigma
+from .config import ConfigError
+from .geometry import Region
 from .neighbours import Grid, build
-from .parallel.decomposition import Slabs, balanced_faces, check_fits, column_histogram, imbalance
+from .parallel.decomposition import (Slabs, balanced_faces, check_fits, column_histogram,
+                                     imbalance)
 from .parallel.halo import Halo
 from .particles import FLUID, HALO_LATE, STATE, Particles
 from .physics.continuity import DDT
@@ -49,7 +52,13 @@ class Simulation:
         self.hi = np.array(dom.hi, dtype=np.float64)
         self.periodic = tuple(bool(p) for p in dom.periodic)
         self.grid = Grid.for_domain(self.lo, self.hi, self.periodic, phys.support, phys.dim)
-        self.slab_axis = int(np.argmax((self.hi - self.lo)[:phys.dim]))
+        if run.slab_axis == "auto":
+            self.slab_axis = int(np.argmax((self.hi - self.lo)[:phys.dim]))
+        else:
+            self.slab_axis = "xyz".index(run.slab_axis)
+            if self.slab_axis >= phys.dim:
+                raise ConfigError(f"parameter 'slab_axis' = {run.slab_axis!r}: a {phys.dim}-D "
+                                  f"run can only be cut along " + " or ".join("xyz"[:phys.dim]))
         check_fits(int(self.grid.shape[self.slab_axis]), comm.size, self.slab_axis,
                    float(self.grid.size[self.slab_axis]))
         self.kern = KERNELS[phys.kernel]
@@ -63,34 +72,45 @@ class Simulation:
         self.evaluations = 0
         self.umax = 0.0
         self.nutmax = 0.0
+        self.balance_log = []  # (step, max/mean owned particles) at every balance check
 
     # -- set-up --------------------------------------------------------------------------------
 
-    def _slabs(self, x_owned):
-        """Slab faces at quantiles of the owned particles' cell columns (one Allreduce)."""
-        axis = self.slab_axis
+    def _decompose(self):
+        """Slabs of equal width in cells (before the particles are known) and their halo."""
+        axis, size = self.slab_axis, self.comm.size
         ncol = int(self.grid.shape[axis])
-        cols = self.grid.coords(x_owned)[:, axis]
-        faces = balanced_faces(column_histogram(self.comm, cols, ncol), self.comm.size)
-        return Slabs(axis, faces, self.periodic[axis], self.comm.rank, self.comm.size)
+        faces = (np.arange(size + 1) * ncol) // size
+        self.slabs = Slabs(axis, faces, self.periodic[axis], self.comm.rank, size)
+        self.halo = Halo(self.comm, self.slabs, self.grid, self.lo, self.hi, self.periodic)
+
+    def rebalance(self, owned):
+        """Move the slab faces to the quantiles of the particle count over cell columns (one
+        Allreduce of the column histogram), then let the particles follow, neighbour to
+        neighbour. Returns the rows this rank owns afterwards."""
+        t0 = time.perf_counter()
+        axis = self.slab_axis
+        cols = self.grid.coords(owned.x)[:, axis]
+        hist = column_histogram(self.comm, cols, int(self.grid.shape[axis]))
+        self.slabs.faces = balanced_faces(hist, self.comm.size)
+        owned = self.halo.migrate(owned, multihop=True)
+        self.timers["halo"] += time.perf_counter() - t0
+        return owned
 
     def start(self):
-        """Initial particles from the case: every rank generates the same lattice and keeps
-        the rows of its own slab; ids are row numbers of the generated set."""
-        init = self.case.particles()
-        n = len(init.x)
-        ids = np.arange(n, dtype=np.int64)
-        # a contiguous block per rank for the histogram, then each keeps its slab
-        lo_row = n * self.comm.rank // self.comm.size
-        hi_row = n * (self.comm.rank + 1) // self.comm.size
-        self.slabs = self._slabs(init.x[lo_row:hi_row])
-        mine = self.slabs.owner(self.grid.coords(init.x)[:, self.slabs.axis]) == self.comm.rank
-        owned = Particles(int(mine.sum()), id=ids[mine], kind=init.kind[mine], x=init.x[mine],
-                          v=init.v[mine], rho=init.rho[mine], mass=init.mass[mine])
-        self.n_global = n
-        self.mass_global = float(np.sum(init.mass))
-        self.halo = Halo(self.comm, self.slabs, self.grid, self.lo, self.hi, self.periodic)
+        """Initial particles from the case: each rank generates only its slab's particles
+        (the case's generators take the region), then the faces move to balance the load."""
+        self._decompose()
+        region = Region(self.grid, self.slab_axis, self.slabs.lo, self.slabs.hi)
+        init = self.case.particles(region)
+        mine = self.slabs.owner(self.grid.coords(init.x)[:, self.slab_axis]) == self.comm.rank
+        owned = Particles(int(mine.sum()), id=init.id[mine], kind=init.kind[mine],
+                          x=init.x[mine], v=init.v[mine], rho=init.rho[mine],
+                          mass=init.mass[mine])
         self._check_positions(owned)
+        self.n_global, self.mass_global = self.comm.sum([float(len(owned)), float(np.sum(owned.mass))])
+        self.n_global = int(self.n_global)
+        owned = self.rebalance(owned)
         self._assemble(owned)
         acc, drho = self._evaluate()
         ps = self.ps
@@ -190,6 +210,12 @@ class Simulation:
         self.halo.wrap(owned.x)
         self._check_positions(owned)
         self.timers["integrate"] += time.perf_counter() - t0
+        every = self.run_opts.balance_every
+        if every and self.comm.size > 1 and (self.step + 1) % every == 0:
+            load = imbalance(self.comm, len(owned))
+            self.balance_log.append((self.step + 1, load))
+            if load > self.run_opts.balance_threshold:
+                owned = self.rebalance(owned)
         self._assemble(owned)
         acc, drho = self._evaluate()
         ps = self.ps

@@ -83,26 +83,38 @@ class Halo:
                 lo = self.grid.origin[ax]
                 x[:, ax] = lo + np.mod(x[:, ax] - lo, self.length[ax])
 
-    def migrate(self, ps):
-        """Owned rows `ps` (halo rows already dropped) -> the rows this rank owns now."""
-        col = self.grid.coords(ps.x)[:, self.slabs.axis]
-        owner = self.slabs.owner(col)
+    def migrate(self, ps, multihop=False):
+        """Owned rows `ps` (halo rows already dropped) -> the rows this rank owns now.
+
+        In the step loop a particle moves at most one slab (checked). After the faces moved
+        (multihop) particles travel neighbour to neighbour until every one is home: one
+        Allreduce of the number still travelling per round, at most P - 1 rounds."""
         me = self.slabs.rank
-        go_left = owner == self.slabs.left
-        go_right = (owner == self.slabs.right) & ~go_left
-        stray = (owner != me) & ~go_left & ~go_right
-        if np.any(stray):
-            i = int(np.flatnonzero(stray)[0])
-            raise ParticleLost(f"particle {int(ps.id[i])} at {ps.x[i].tolist()} moved more than "
-                               f"one slab in one step")
-        if self.comm.size == 1:
-            return ps
-        from_left, from_right = self._swap(pack(ps, np.flatnonzero(go_left), STATE),
-                                           pack(ps, np.flatnonzero(go_right), STATE),
-                                           ncols(STATE))
-        stay = ps.take(owner == me)
-        return Particles.concatenate([stay, unpack(from_left, STATE, True),
-                                      unpack(from_right, STATE, True)])
+        while True:
+            owner = self.slabs.owner(self.grid.coords(ps.x)[:, self.slabs.axis])
+            away = owner != me
+            if multihop:
+                if self.comm.sum_int([int(np.count_nonzero(away))])[0] == 0:
+                    return ps
+                go_left = away & ((owner == self.slabs.left) |
+                                  ((owner < me) & (owner != self.slabs.right)))
+            else:
+                go_left = owner == self.slabs.left
+                stray = away & ~go_left & (owner != self.slabs.right)
+                if np.any(stray):
+                    i = int(np.flatnonzero(stray)[0])
+                    raise ParticleLost(f"particle {int(ps.id[i])} at {ps.x[i].tolist()} moved "
+                                       f"more than one slab in one step")
+            if self.comm.size == 1:
+                return ps
+            go_right = away & ~go_left
+            from_left, from_right = self._swap(pack(ps, np.flatnonzero(go_left), STATE),
+                                               pack(ps, np.flatnonzero(go_right), STATE),
+                                               ncols(STATE))
+            ps = Particles.concatenate([ps.take(~away), unpack(from_left, STATE, True),
+                                        unpack(from_right, STATE, True)])
+            if not multihop:
+                return ps
 
     # -- halo --------------------------------------------------------------------------------
 

@@ -3,6 +3,7 @@
 Run under mpirun (pytest --with-mpi); every rank also runs the case alone on COMM_SELF and
 compares its owned particles with the serial result, by global id."""
 
+import numba
 import numpy as np
 import pytest
 from mpi4py import MPI
@@ -10,6 +11,12 @@ from mpi4py import MPI
 from parsph import api
 from parsph.neighbours import neighbour_ids
 from parsph.parallel.comm import Comm
+
+CASES = [
+    ("dam_break", dict(dx=0.08)),  # 3-D, walls, box obstacle, gravity, LES
+    ("dam_break_2d", dict(dx=0.08, les=True)),
+    ("taylor_green", dict(nx=30, les=True)),  # periodic along the slab axis and across it
+]
 
 
 def owned_by_id(sim, col):
@@ -19,7 +26,8 @@ def owned_by_id(sim, col):
     return ps.id[o][order], getattr(ps, col)[o][order]
 
 
-def compare_with_serial(par, ser):
+def max_difference(par, ser):
+    """Largest |difference| of x, v, rho, nu_t over this rank's owned particles, by id."""
     ids_p, _ = owned_by_id(par, "x")
     ids_s, _ = owned_by_id(ser, "x")
     pos = np.searchsorted(ids_s, ids_p)
@@ -29,41 +37,84 @@ def compare_with_serial(par, ser):
         a = owned_by_id(par, col)[1]
         b = owned_by_id(ser, col)[1][pos]
         worst[col] = float(np.max(np.abs(a - b))) if len(a) else 0.0
-    return worst
+    return {k: MPI.COMM_WORLD.allreduce(v, op=MPI.MAX) for k, v in worst.items()}
+
+
+def serial(case, tmp_path, params, steps=50, threads=1):
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    try:
+        return api.run(case, tmp_path / (case + "_serial"), max_steps=steps,
+                       comm=Comm(MPI.COMM_SELF), **params)["sim"]
+    finally:
+        numba.set_num_threads(before)
 
 
 @pytest.mark.mpi(min_size=2)
-@pytest.mark.parametrize("case,params", [
-    ("dam_break_2d", dict(dx=0.08, les=True)),
-    ("taylor_green", dict(nx=30, les=True)),
-])
-def test_identical_answers(mpi_tmp_path, tmp_path, case, params):
+@pytest.mark.parametrize("case,params", CASES)
+def test_identical_answers_with_load_balancing(mpi_tmp_path, tmp_path, case, params):
     comm = MPI.COMM_WORLD
-    par = api.run(case, mpi_tmp_path / case, max_steps=50, comm=Comm(comm), **params)["sim"]
-    ser = api.run(case, tmp_path / (case + "_serial"), max_steps=50, comm=Comm(MPI.COMM_SELF),
-                  **params)["sim"]
-    worst = compare_with_serial(par, ser)
+    # threshold 1.0: rebalance at every check (every 10 steps), so faces really move
+    par = api.run(case, mpi_tmp_path / case, max_steps=50, comm=Comm(comm), balance_every=10,
+                  balance_threshold=1.0, **params)["sim"]
+    ser = serial(case, tmp_path, params)
+    worst = max_difference(par, ser)
     n = comm.allreduce(int(par.ps.owned.sum()))
-    worst = {k: comm.allreduce(v, op=MPI.MAX) for k, v in worst.items()}
     if comm.rank == 0:
-        print(f"{case} on {comm.size} ranks vs 1, after 50 steps, {n} particles: max |diff| {worst}")
+        print(f"\n{case} on {comm.size} ranks vs 1, 50 steps, {n} particles, "
+              f"{len(par.balance_log)} rebalance checks: max |diff| {worst}")
+    assert len(par.balance_log) == 5
     assert n == ser.n_global
     assert all(v == 0.0 for v in worst.values())
     assert par.t == ser.t and par.step == ser.step == 50
 
 
 @pytest.mark.mpi(min_size=2)
-def test_neighbour_lists_match_serial(mpi_tmp_path, tmp_path):
+def test_one_rank_two_threads_equals_one_thread(tmp_path):
+    params = dict(dx=0.08)
+    one = serial("dam_break", tmp_path / "a", params, steps=30, threads=1)
+    two = serial("dam_break", tmp_path / "b", params, steps=30, threads=2)
+    for col in ("x", "v", "rho", "nu_t"):
+        assert np.array_equal(owned_by_id(one, col)[1], owned_by_id(two, col)[1]), col
+
+
+@pytest.mark.mpi(min_size=2)
+@pytest.mark.parametrize("case,params", [CASES[0], CASES[2]])
+def test_neighbour_lists_match_serial(mpi_tmp_path, tmp_path, case, params):
     comm = MPI.COMM_WORLD
-    params = dict(nx=30)
-    par = api.run("taylor_green", mpi_tmp_path / "tg", max_steps=3, comm=Comm(comm), **params)["sim"]
-    ser = api.run("taylor_green", tmp_path / "tg_serial", max_steps=3, comm=Comm(MPI.COMM_SELF),
-                  **params)["sim"]
+    par = api.run(case, mpi_tmp_path / case, max_steps=3, comm=Comm(comm), **params)["sim"]
+    ser = serial(case, tmp_path, params, steps=3)
     radius = 2 * par.phys.h
     got = neighbour_ids(par.ps.x, par.ps.owned, par.ps.id, par.cells, radius)
     want = neighbour_ids(ser.ps.x, ser.ps.owned, ser.ps.id, ser.cells, radius)
     assert got, "every rank owns particles"
     for pid, nbrs in got.items():
         assert nbrs == want[pid]
-    total = comm.allreduce(len(got))
-    assert total == ser.n_global
+    assert comm.allreduce(len(got)) == ser.n_global
+
+
+@pytest.mark.mpi(min_size=2)
+def test_conservation_every_step(mpi_tmp_path):
+    """Global count, id checksums and mass exact at every step, through rebalances."""
+    comm = MPI.COMM_WORLD
+    from parsph import case as case_mod
+    from parsph.config import RunOptions, resolve
+    from parsph.simulation import Simulation
+    cls = case_mod.load("dam_break")
+    sim = Simulation(cls(resolve(cls.Params, {"dx": "0.08"})),
+                     RunOptions(balance_every=5, balance_threshold=1.0), Comm(comm), mpi_tmp_path)
+    sim.start()
+
+    def totals():
+        o = sim.ps.owned
+        ids = sim.ps.id[o]
+        return (comm.allreduce(int(o.sum())), comm.allreduce(int(ids.sum())),
+                comm.allreduce(int(np.sum(ids * ids))), comm.allreduce(float(sim.ps.mass[o].sum())))
+
+    n0, s0, q0, m0 = totals()
+    for _ in range(40):
+        sim.advance()
+        n, s, q, m = totals()
+        assert (n, s, q) == (n0, s0, q0)
+        assert abs(m - m0) <= 1e-12 * m0
+    assert n0 == sim.n_global

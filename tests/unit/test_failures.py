@@ -32,12 +32,13 @@ CASE = textwrap.dedent('''
         def domain(self):
             return Domain((0.0, 0.0, 0.0), (1.0, 1.0, 0.0))
 
-        def particles(self):
-            x = lattice((0.3, 0.3, 0.0), (0.7, 0.7, 0.0), self.p.dx, 2)
+        def particles(self, region=None):
+            pts = lattice((0.3, 0.3, 0.0), (0.7, 0.7, 0.0), self.p.dx, 2, region)
+            x = pts.x
             v = np.zeros_like(x)
             v[:, 0] = self.p.speed
             n = len(x)
-            return Initial(x=x, v=v, rho=np.full(n, 1000.0), mass=np.full(n, 1000.0 * self.p.dx ** 2),
+            return Initial(id=pts.index, x=x, v=v, rho=np.full(n, 1000.0), mass=np.full(n, 1000.0 * self.p.dx ** 2),
                            kind=np.zeros(n, dtype=np.uint8))
 ''')
 

@@ -18,7 +18,7 @@ from parsph.physics.turbulence import eddy_viscosity_pass
 def test_eddy_viscosity_of_linear_shear():
     dx, h, cs, gamma = 0.01, 0.013, 0.12, 3.0
     lo, hi = np.zeros(3), np.array([0.3, 0.3, 0.0])
-    x = lattice(lo, hi, dx, 2)
+    x = lattice(lo, hi, dx, 2).x
     v = np.zeros_like(x)
     v[:, 0] = gamma * x[:, 1]
     n = len(x)

@@ -1,0 +1,89 @@
+"""3-D dam break against a box: SPHERIC Test 2 (MARIN experiment, Kleefsman et al. 2005).
+
+Physics: a water column 1.228 x 1.0 x 0.55 m stands against the wall x = 3.22 m of a tank
+3.22 x 1.0 x 1.0 m (open top); released at t = 0, it runs along the dry floor, hits a box
+0.161 x 0.403 x 0.161 m (faces at x = 0.6635 and 0.8245, centred in y) and the far wall.
+Walls and box are boundary particles, the walls ceil(2h/dx) layers deep, the box solid.
+Probes: water heights H1..H4 at x = 1.488, 0.992, 0.496, 2.638 (y = 0.5) and pressures
+P1..P4 on the box face towards the water (z = 0.021 ... 0.141), P5..P8 on its top.
+Reference: K.M.T. Kleefsman et al., J. Comput. Phys. 206 (2005) 363-393; the measured
+series is in ../shared/data/spheric_test2/ (its README explains the H columns). The seed's
+authors' SPH set-up used dx = 0.55/30 m (108,540 fluid particles).
+Run: mpirun -n 2 python -m parsph dam_break
+Cost: dx = 0.04 m (default): ~15,000 fluid + ~40,000 wall particles; t_end = 1 s is about
+3,000 steps.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from parsph.case import Case, Domain, Initial
+from parsph.config import param
+from parsph.geometry import combine, hydrostatic_density, lattice, wall_layers
+from parsph.particles import WALL
+from parsph.physics.model import Physics
+from parsph.probes import HeightGauge, PointProbe
+
+TANK = (3.22, 1.0, 1.0)
+COLUMN_X0 = 3.22 - 1.228
+COLUMN_HEIGHT = 0.55
+BOX_LO = (0.6635, 0.5 - 0.403 / 2, 0.0)
+BOX_HI = (0.8245, 0.5 + 0.403 / 2, 0.161)
+GAUGES = {"H1": 1.488, "H2": 0.992, "H3": 0.496, "H4": 2.638}
+SENSORS = {"P1": (0.8245, 0.021), "P2": (0.8245, 0.061), "P3": (0.8245, 0.101),
+           "P4": (0.8245, 0.141), "P5": (0.8035, 0.161), "P6": (0.7635, 0.161),
+           "P7": (0.7235, 0.161), "P8": (0.6835, 0.161)}
+G = 9.81
+
+
+@dataclass
+class Params:
+    dx: float = param(0.04, "m", lo=0.005, hi=0.1, help="particle spacing")
+    wall: str = param("dynamic", choices=("dynamic", "adami"), help="boundary treatment")
+    les: bool = param(True, help="Smagorinsky model on/off")
+    cs: float = param(0.12, lo=0.0, hi=1.0, help="Smagorinsky constant")
+    delta: float = param(0.1, lo=0.0, hi=1.0, help="density diffusion coefficient")
+    c0: float = param(40.0, "m/s", lo=1.0, help="speed of sound (>= 10 sqrt(2 g 0.55))")
+    t_end: float = param(2.0, "s", lo=0.0, help="end time")
+
+
+class DamBreak(Case):
+    Params = Params
+    output_every = 0.05
+    probe_every = 0.002
+
+    def layers(self):
+        return math.ceil(2 * 1.3)
+
+    def physics(self):
+        p = self.p
+        return Physics(dim=3, dx=p.dx, h_over_dx=1.3, c0=p.c0, nu=1e-6, gz=-G, wall=p.wall,
+                       les=p.les, cs=p.cs, delta=p.delta, ddt="fourtakas")
+
+    def domain(self):
+        m = (self.layers() + 1) * self.p.dx
+        return Domain((-m, -m, -m), (TANK[0] + m, TANK[1] + m, 2.5))
+
+    def particles(self, region=None):
+        p = self.p
+        nx = round(1.228 / p.dx)
+        ny = round(TANK[1] / p.dx)
+        nz = round(COLUMN_HEIGHT / p.dx)
+        fluid = lattice((TANK[0] - nx * p.dx, 0.0, 0.0), (TANK[0], ny * p.dx, nz * p.dx), p.dx, 3,
+                        region)
+        tank = wall_layers((0.0, 0.0, 0.0), TANK, p.dx, self.layers(), 3,
+                           [(True, True), (True, True), (True, False)], region)
+        box = lattice(BOX_LO, BOX_HI, p.dx, 3, region, kind=WALL)
+        x, ids, kind = combine(fluid, tank, box)
+        depth = np.where(x[:, 0] >= COLUMN_X0, np.maximum(COLUMN_HEIGHT - x[:, 2], 0.0), 0.0)
+        rho = hydrostatic_density(depth, 1000.0, p.c0, 7.0, G)
+        mass = np.full(len(x), 1000.0 * p.dx ** 3)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
+
+    def probes(self):
+        step = 0.25 * self.p.dx
+        gauges = [HeightGauge(name, x, 0.5, 0.0, 1.0, step) for name, x in GAUGES.items()]
+        sensors = [PointProbe(name, (x, 0.5, z)) for name, (x, z) in SENSORS.items()]
+        return gauges + sensors
