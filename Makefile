@@ -18,7 +18,7 @@ demo: bootstrap
 	@echo "demo output: output/demo (open output/demo/dam_break_2d.xdmf in ParaView)"
 
 test-serial: bootstrap
-	$(PY) -m pytest -q --color=no -p no:cacheprovider tests/unit tests/validation
+	$(PY) -m pytest -q --color=no -p no:cacheprovider tests/unit tests/validation tests/jobs
 
 test-mpi: bootstrap
 	$(MPIRUN) -n 2 scripts/rank0-output.sh $(PY) -m pytest -q --color=no -p no:cacheprovider --with-mpi tests/mpi

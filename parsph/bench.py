@@ -2,6 +2,7 @@
 
     python -m parsph.bench --particles N --steps S [--threads T] [--json]
     mpirun -n P python -m parsph.bench --case dam_break --dx D --steps S [--json]
+    mpirun -n P python -m parsph.bench --write N [--out DIR]    (snapshot write speed)
 
 The second form times a case from cases/ (the 3-D dam break: walls, box, water moving
 across slabs) on P ranks, after `--skip` steps to let the flow start.
@@ -86,14 +87,14 @@ def make_case(name, particles, dx):
     return cls(resolve(cls.Params, {"dx": repr(dx)} if dx else {}))
 
 
-def run(particles, steps, comm, case="box", dx=0.0, skip=0):
+def run(particles, steps, comm, case="box", dx=0.0, skip=0, cost="work"):
     warm = Simulation(make_case(case, 1000, 0.08 if case != "box" else 0.0), RunOptions(), comm,
                       "/tmp")
     warm.start()
     warm.advance()
     del warm
     base = max(rss_now(), 0)
-    sim = Simulation(make_case(case, particles, dx), RunOptions(), comm, "/tmp")
+    sim = Simulation(make_case(case, particles, dx), RunOptions(balance_cost=cost), comm, "/tmp")
     sim.start()
     for _ in range(skip):
         sim.advance()
@@ -128,6 +129,33 @@ def run(particles, steps, comm, case="box", dx=0.0, skip=0):
     }
 
 
+def write_speed(n, comm, out_dir, repeats=3):
+    """Time the collective write of a snapshot of n particles (split evenly over ranks):
+    best of `repeats`, in seconds and bytes per second."""
+    from pathlib import Path
+
+    from .io import hdf5
+    from .particles import Particles
+    lo, hi = n * comm.rank // comm.size, n * (comm.rank + 1) // comm.size
+    m = hi - lo
+    rng = np.random.default_rng(comm.rank)
+    ps = Particles(m, id=np.arange(lo, hi), x=rng.random((m, 3)), v=rng.random((m, 3)),
+                   rho=np.full(m, 1000.0), mass=np.full(m, 1.0))
+    path = Path(out_dir) / "bench_snapshot.h5"
+    best = float("inf")
+    for _ in range(repeats):
+        comm.barrier()
+        t0 = time.perf_counter()
+        hdf5.write_snapshot(comm, path, ps, {"time": 0.0, "step": 0})
+        comm.barrier()
+        best = min(best, time.perf_counter() - t0)
+    size = path.stat().st_size if comm.is_root else 0
+    if comm.is_root:
+        path.unlink()
+    return {"particles": n, "ranks": comm.size, "write_s": best, "bytes": size,
+            "bytes_per_s": size / best}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m parsph.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--particles", type=int, default=100000)
@@ -136,11 +164,21 @@ def main(argv=None):
     ap.add_argument("--case", default="box", help="box (default) or a case name, e.g. dam_break")
     ap.add_argument("--dx", type=float, default=0.0, help="particle spacing of --case (m)")
     ap.add_argument("--skip", type=int, default=0, help="untimed steps before timing")
+    ap.add_argument("--balance-cost", default="work", choices=("particles", "work"))
+    ap.add_argument("--write", type=int, default=0, metavar="N",
+                    help="time writing a snapshot of N particles instead")
+    ap.add_argument("--out", default=".", help="directory for --write")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
     numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
     comm = Comm()
-    res = run(args.particles, args.steps, comm, args.case, args.dx, args.skip)
+    if args.write:
+        res = write_speed(args.write, comm, args.out)
+        if comm.is_root:
+            sys.stdout.write(json.dumps(res) + "\n")
+        return 0
+    res = run(args.particles, args.steps, comm, args.case, args.dx, args.skip,
+              args.balance_cost)
     if comm.is_root:
         if args.json:
             sys.stdout.write(json.dumps(res) + "\n")

@@ -4,17 +4,22 @@
     python -m parsph CASE --help
     python -m parsph CASE [--set NAME=VALUE ...] [--out DIR] [--t-end T] [--max-steps N]
                           [--output-every T] [--checkpoint-every T] [--probe-every T]
+                          [--restart FILE|latest] [--fields a,b,...]
 
-Exit status: 0 done; 2 bad input (nothing run or written); 3 the run failed.
+Exit status: 0 done; 2 bad input (nothing run or written); 3 the run failed; 4 stopped on
+SIGUSR1/SIGTERM after writing a checkpoint (continue with --restart latest).
 Every rank parses and validates the same arguments, so bad input stops all ranks at once;
 an unexpected error on one rank aborts the whole job (MPI_Abort) instead of leaving the
 others waiting in a collective.
 """
 
 import argparse
+import dataclasses
+import json
 import logging
 import sys
 import traceback
+from pathlib import Path
 
 from . import case as case_mod
 from . import logs
@@ -24,6 +29,7 @@ from .parallel.comm import Comm
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 3
+EXIT_SIGNAL = 4
 
 log = logging.getLogger("parsph")
 
@@ -59,6 +65,14 @@ def _parser(cls=None):
     p.add_argument("--checkpoint-every", type=float, help="checkpoint interval (s)")
     p.add_argument("--probe-every", type=float, help="probe sampling interval (s)")
     p.add_argument("--progress-every", type=float, help="wall seconds between progress lines")
+    p.add_argument("--slab-axis", choices=("auto", "x", "y", "z"),
+                   help="axis cut into slabs across ranks (default: the longest)")
+    p.add_argument("--balance-every", type=int, help="load-balance check interval (steps)")
+    p.add_argument("--balance-threshold", type=float, help="rebalance above this max/mean load")
+    p.add_argument("--balance-cost", choices=("particles", "work"), help="load measure")
+    p.add_argument("--restart", metavar="FILE|latest",
+                   help="continue from a checkpoint (latest: the newest good one in --out)")
+    p.add_argument("--fields", help="snapshot datasets, comma separated (default all)")
     return p
 
 
@@ -84,16 +98,62 @@ def parse(argv):
         overrides[name.strip()] = value.strip()
     if args.t_end is not None:
         overrides["t_end"] = repr(args.t_end)
-    params = resolve(cls.Params, overrides)
+    out = args.out or f"output/{cls.case_name}"
+    restart = None
+    if args.restart:
+        restart = _checkpoint_path(args.restart, out)
+        params = _restart_params(cls, restart, overrides)
+    else:
+        params = resolve(cls.Params, overrides)
+    fields = _pick(args.fields, "all")
+    if fields != "all":
+        from .io.hdf5 import SNAPSHOT
+        bad = sorted(set(fields.split(",")) - set(SNAPSHOT))
+        if bad:
+            raise ConfigError(f"--fields: unknown field {bad[0]!r}; the fields are: "
+                              + ", ".join(SNAPSHOT))
     run = RunOptions(t_end=params.t_end,
                      max_steps=args.max_steps if args.max_steps is not None else 0,
                      output_every=_pick(args.output_every, cls.output_every),
                      checkpoint_every=_pick(args.checkpoint_every, 0.0),
                      probe_every=_pick(args.probe_every, cls.probe_every),
-                     progress_every=_pick(args.progress_every, 10.0))
+                     progress_every=_pick(args.progress_every, 10.0),
+                     slab_axis=_pick(args.slab_axis, "auto"),
+                     balance_every=_pick(args.balance_every, 20),
+                     balance_threshold=_pick(args.balance_threshold, 1.05),
+                     balance_cost=_pick(args.balance_cost, "particles"),
+                     fields=fields)
     check(run)
-    out = args.out or f"output/{cls.case_name}"
-    return "run", (cls(params), run, out)
+    return "run", (cls(params), run, out, restart)
+
+
+def _checkpoint_path(arg, out):
+    """The checkpoint to restart from: a file, or 'latest' in the run's directory."""
+    from .io.hdf5 import CheckpointError, check_checkpoint, latest_checkpoint
+    try:
+        if arg == "latest":
+            path, skipped = latest_checkpoint(Path(out) / "checkpoints")
+            for bad, why in skipped:
+                log.warning("skipping checkpoint %s: %s", bad, why)
+            return path
+        check_checkpoint(arg)
+        return Path(arg)
+    except CheckpointError as e:
+        raise ConfigError(f"--restart {arg}: {e}") from None
+
+
+def _restart_params(cls, path, overrides):
+    """The checkpoint's case parameters, with the command line's --set values on top."""
+    from .config import from_dict, parse_value
+    from .io.hdf5 import load_attrs
+    stored = json.loads(load_attrs(path)["parameters"])["case"]
+    fields = {f.name: f for f in dataclasses.fields(cls.Params)}
+    values = dict(stored)
+    for name, text in overrides.items():
+        if name not in fields:
+            raise ConfigError(f"unknown parameter {name!r}; the parameters are: " + ", ".join(fields))
+        values[name] = parse_value(fields[name], text)
+    return from_dict(cls.Params, values)
 
 
 def _pick(value, default):
@@ -109,12 +169,14 @@ def main(argv=None):
             if comm.is_root:
                 sys.stdout.write(payload + "\n")
             return EXIT_OK
-        case, run, out = payload
+        case, run, out, restart = payload
+        from .io.hdf5 import require_mpi
         from .runner import Runner
         from .simulation import Simulation
+        require_mpi()
         sim = Simulation(case, run, comm, out)
-        Runner(sim, out).run()
-        return EXIT_OK
+        result = Runner(sim, out, restart).run()
+        return EXIT_SIGNAL if result["stopped"] else EXIT_OK
     except ConfigError as e:
         if comm.is_root:
             log.error("bad input: %s", e)

@@ -138,8 +138,11 @@ class RunOptions:
     output_every: float = param(0.0, "s", lo=0.0, help="snapshot interval (0: start and end only)")
     checkpoint_every: float = param(0.0, "s", lo=0.0, help="checkpoint interval (0: end only)")
     probe_every: float = param(0.0, "s", lo=0.0, help="probe sampling interval (0: every step)")
+    fields: str = param("all", help="snapshot datasets, comma separated (id and position always)")
     slab_axis: str = param("auto", choices=("auto", "x", "y", "z"),
                            help="axis cut into slabs across ranks (auto: the longest)")
     balance_every: int = param(20, "steps", lo=0, help="load-balance check interval (0: never)")
     balance_threshold: float = param(1.05, lo=1.0, help="rebalance when max/mean load exceeds this")
+    balance_cost: str = param("particles", choices=("particles", "work"),
+                              help="load measure: particle count, or work (a wall row counts 0.2)")
     progress_every: float = param(10.0, "s", lo=0.0, lo_open=True, help="wall seconds between progress lines")

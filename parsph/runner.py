@@ -1,11 +1,18 @@
-"""Drive a Simulation to the end: outputs, probes, progress on rank 0, the final summary.
+"""Drive a Simulation to the end: outputs, probes, checkpoints, signals, progress on rank 0
+and the final summary.
 
-Output directory (DESIGN.md §5): CASE.xdmf, snapshots/CASE_NNNNN.h5, checkpoints/,
-probes.csv, diagnostics.csv, config.json.
+Output directory (DESIGN.md §5): CASE.xdmf, snapshots/CASE_NNNNN.h5,
+checkpoints/CASE_SSSSSSSS.h5, probes.csv, diagnostics.csv, config.json.
+
+SIGUSR1 or SIGTERM on any rank makes every rank finish the step it is in, write a snapshot
+and a checkpoint, and exit with EXIT_SIGNAL (the request travels in the per-step
+Allreduce, so all ranks stop after the same step).
 """
 
 import logging
+import signal
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from .io import hdf5, xdmf
@@ -15,6 +22,7 @@ from .simulation import RunFailed
 
 log = logging.getLogger(__name__)
 
+EXIT_SIGNAL = 4  # stopped early on a signal, after writing a checkpoint
 DIAGNOSTICS = ["time [s]", "step", "dt [s]", "particles", "mass [kg]", "kinetic_energy [J]",
                "max_u [m/s]", "max_nu_t [m^2/s]", "imbalance [-]", "wall [s]"]
 
@@ -24,13 +32,30 @@ def _fmt_eta(seconds):
     return f"{seconds // 3600}:{seconds % 3600 // 60:02d}:{seconds % 60:02d}"
 
 
+def previous_snapshots(path, until):
+    """(time, file, count) of the snapshots an XDMF file lists up to time `until`."""
+    if not Path(path).exists():
+        return []
+    out = []
+    for grid in ET.parse(path).getroot().iter("Grid"):
+        if grid.get("GridType") != "Uniform":
+            continue
+        t = float(grid.find("Time").get("Value"))
+        if t <= until + 1e-12:
+            n = int(grid.find("Topology").get("NumberOfElements"))
+            out.append((t, grid.get("Name"), n))
+    return out
+
+
 class Runner:
-    def __init__(self, sim, out_dir):
+    def __init__(self, sim, out_dir, restart=None):
         self.sim = sim
         self.out = Path(out_dir)
         self.opts = sim.run_opts
         self.name = sim.case.name
+        self.restart = restart
         self.snapshots = []
+        self.fields = None if self.opts.fields == "all" else set(self.opts.fields.split(","))
         self.sampler = Sampler(sim.case.probes(), sim.phys, sim.grid)
 
     def _prepare_dirs(self):
@@ -46,10 +71,10 @@ class Runner:
         t0 = time.perf_counter()
         sim.refresh_pressure()
         rel = f"snapshots/{self.name}_{len(self.snapshots):05d}.h5"
-        n = hdf5.write_snapshot(sim.comm, self.out / rel, sim.ps, sim.attrs())
+        n = hdf5.write_snapshot(sim.comm, self.out / rel, sim.ps, sim.attrs(), self.fields)
         self.snapshots.append((sim.t, rel, n))
         if sim.comm.is_root:
-            xdmf.write(self.out / f"{self.name}.xdmf", self.snapshots)
+            xdmf.write(self.out / f"{self.name}.xdmf", self.snapshots, self.fields)
         d = sim.diagnostics()
         if d["particles"] != sim.n_global:
             raise RunFailed(f"particle count changed: {d['particles']} != {sim.n_global}")
@@ -75,30 +100,68 @@ class Runner:
 
     def done(self):
         o, s = self.opts, self.sim
-        return s.t >= o.t_end - 1e-12 or (o.max_steps and s.step >= o.max_steps)
+        return s.t >= o.t_end - 1e-12 or bool(o.max_steps and s.step >= o.max_steps)
+
+    def _write_balance_log(self):
+        """balance.csv: every load-balance check (load before, slab faces after, in m)."""
+        sim = self.sim
+        if not sim.comm.is_root or not sim.balance_log:
+            return
+        ax = sim.slab_axis
+        cols = ["step", "time [s]", "imbalance [-]"] + [f"face{k} [m]" for k in range(sim.comm.size + 1)]
+        table = Table(self.out / "balance.csv", cols, True, append=self.restart is not None)
+        for step, t, load, faces in sim.balance_log:
+            metres = [float(sim.grid.origin[ax] + f * sim.grid.size[ax]) for f in faces]
+            table.row([step, t, load] + metres)
+        table.close()
+
+    def _on_signal(self, signum, frame):
+        self.sim.stop_requested = True
+        self.signal_name = signal.Signals(signum).name
 
     def run(self):
         sim, o = self.sim, self.opts
         comm = sim.comm
         self._prepare_dirs()
         root = comm.is_root
-        self.diag = Table(self.out / "diagnostics.csv", DIAGNOSTICS, root)
-        self.probes = Table(self.out / "probes.csv", ["time [s]"] + self.sampler.columns(), root)
+        resumed = self.restart is not None
+        self.diag = Table(self.out / "diagnostics.csv", DIAGNOSTICS, root, append=resumed)
+        self.probes = Table(self.out / "probes.csv", ["time [s]"] + self.sampler.columns(), root,
+                            append=resumed)
         self.wall0 = time.perf_counter()
-        sim.start()
+        self.signal_name = None
+        handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGUSR1, signal.SIGTERM)}
+        try:
+            return self._loop(resumed)
+        finally:
+            for s, h in handlers.items():
+                signal.signal(s, h)
+            self.diag.close()
+            self.probes.close()
+
+    def _loop(self, resumed):
+        sim, o, comm = self.sim, self.opts, self.sim.comm
+        if resumed:
+            sim.restore(self.restart)
+            self.snapshots = previous_snapshots(self.out / f"{self.name}.xdmf", sim.t)
+            self.last_snapshot_step = sim.step
+            log.info("%s: restarted from %s at t = %.6g s, step %d, on %d rank(s)", self.name,
+                     self.restart, sim.t, sim.step, comm.size)
+        else:
+            sim.start()
         sim.timers = dict.fromkeys(sim.timers, 0.0)  # time the loop, not the JIT warm-up
-        log.info("%s: %d particles on %d rank(s), dim %d, h = %.4g m, dt0 = %.3g s, "
+        log.info("%s: %d particles on %d rank(s), dim %d, h = %.4g m, dt = %.3g s, "
                  "slabs along %s at cells %s", self.name, sim.n_global, comm.size, sim.phys.dim,
                  sim.phys.h, sim.dt, "xyz"[sim.slabs.axis], sim.slabs.faces.tolist())
-        self.snapshot()
-        self.probe()
+        if not resumed:
+            self.snapshot()
+            self.probe()
         step0, t_start = sim.step, sim.t
         next_out = sim.t + o.output_every if o.output_every > 0 else float("inf")
         next_probe = sim.t + o.probe_every
         next_ckpt = sim.t + o.checkpoint_every if o.checkpoint_every > 0 else float("inf")
-        last_report = time.perf_counter()
-        loop0 = time.perf_counter()
-        while not self.done():
+        last_report = loop0 = time.perf_counter()
+        while not self.done() and not sim.stop_agreed:
             sim.advance()
             if sim.t >= next_probe - 1e-12:
                 self.probe()
@@ -125,13 +188,17 @@ class Runner:
         if self.last_snapshot_step != sim.step:
             self.snapshot()
         ckpt = self.checkpoint()
-        self.diag.close()
-        self.probes.close()
+        self._write_balance_log()
         steps = sim.step - step0
         rate = sim.n_global * steps / wall_loop if wall_loop > 0 else 0.0
+        stopped = sim.stop_agreed and not self.done()
+        if stopped:
+            log.warning("stopped on a signal at t = %.6g s, step %d; checkpoint %s "
+                        "(continue with --restart latest)", sim.t, sim.step, ckpt)
         log.info("done: t = %.5g s, %d steps in %.1f s wall (%.1f steps/s, %.3g particle-steps/s "
                  "on %d rank(s)); output in %s", sim.t, steps, wall_loop,
                  steps / wall_loop if wall_loop > 0 else 0.0, rate, comm.size, self.out)
         log.info("phases (s, rank 0): %s", ", ".join(f"{k} {v:.2f}" for k, v in sim.timers.items()))
         return {"steps": steps, "wall": wall_loop, "particle_steps_per_s": rate,
-                "checkpoint": ckpt, "snapshots": [self.out / s[1] for s in self.snapshots]}
+                "checkpoint": ckpt, "stopped": stopped,
+                "snapshots": [self.out / s[1] for s in self.snapshots]}

@@ -15,14 +15,15 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .integrator import correct, drift_predict, rate_maxima, time_step
-from .kernels import NAMES as KERNELS
-from .kernels import sigma
 from .config import ConfigError
 from .geometry import Region
+from .integrator import correct, drift_predict, rate_maxima, time_step
+from .io import hdf5
+from .kernels import NAMES as KERNELS
+from .kernels import sigma
 from .neighbours import Grid, build
 from .parallel.decomposition import (Slabs, balanced_faces, check_fits, column_histogram,
-                                     imbalance)
+                                     imbalance, predicted_imbalance)
 from .parallel.halo import Halo
 from .particles import FLUID, HALO_LATE, STATE, Particles
 from .physics.continuity import DDT
@@ -32,6 +33,8 @@ from .physics.turbulence import eddy_viscosity_pass
 from .physics.walls import generalised_wall_pass
 
 log = logging.getLogger(__name__)
+
+WALL_WORK = 0.2  # cost of a wall row relative to a fluid row, for balance_cost = "work"
 
 
 class RunFailed(RuntimeError):
@@ -72,7 +75,9 @@ class Simulation:
         self.evaluations = 0
         self.umax = 0.0
         self.nutmax = 0.0
-        self.balance_log = []  # (step, max/mean owned particles) at every balance check
+        self.stop_requested = False  # set by a signal handler on this rank
+        self.stop_agreed = False  # some rank asked to stop: all stop after this step
+        self.balance_log = []  # (step, time, max/mean load before, faces after) per check
 
     # -- set-up --------------------------------------------------------------------------------
 
@@ -84,15 +89,26 @@ class Simulation:
         self.slabs = Slabs(axis, faces, self.periodic[axis], self.comm.rank, size)
         self.halo = Halo(self.comm, self.slabs, self.grid, self.lo, self.hi, self.periodic)
 
+    def load(self, owned):
+        """Cost of every owned row for load balancing: 1 per particle, or with
+        balance_cost = "work" 1 per fluid and WALL_WORK per wall row (a wall row's passes
+        only visit its neighbours' kinds, or its fluid neighbours)."""
+        if self.run_opts.balance_cost == "particles":
+            return np.ones(len(owned))
+        return np.where(owned.kind == FLUID, 1.0, WALL_WORK)
+
     def rebalance(self, owned):
-        """Move the slab faces to the quantiles of the particle count over cell columns (one
+        """Move the slab faces to the quantiles of the load over cell columns (one
         Allreduce of the column histogram), then let the particles follow, neighbour to
         neighbour. Returns the rows this rank owns afterwards."""
         t0 = time.perf_counter()
         axis = self.slab_axis
         cols = self.grid.coords(owned.x)[:, axis]
-        hist = column_histogram(self.comm, cols, int(self.grid.shape[axis]))
-        self.slabs.faces = balanced_faces(hist, self.comm.size)
+        hist = column_histogram(self.comm, cols, int(self.grid.shape[axis]), self.load(owned))
+        faces = balanced_faces(hist, self.comm.size)
+        # whole cell columns limit what faces can do: move only if it helps
+        if predicted_imbalance(hist, faces) < predicted_imbalance(hist, self.slabs.faces):
+            self.slabs.faces = faces
         owned = self.halo.migrate(owned, multihop=True)
         self.timers["halo"] += time.perf_counter() - t0
         return owned
@@ -117,6 +133,24 @@ class Simulation:
         ps.a[ps.owned] = acc[ps.owned]
         ps.drho[ps.owned] = drho[ps.owned]
         self.dt = self._next_dt()
+
+    def restore(self, path):
+        """Continue from a checkpoint written on any number of ranks: each rank reads a
+        contiguous block of rows, then the faces are balanced and the rows migrate home.
+        Time, step, dt and the rates of the last evaluation come from the file, so the run
+        continues bit for bit."""
+        self._decompose()
+        cols, attrs = hdf5.read_checkpoint(self.comm, path)
+        if attrs.get("case") != self.case.name:
+            raise ConfigError(f"checkpoint {path} is of case {attrs.get('case')!r}, "
+                              f"not {self.case.name!r}")
+        owned = Particles(len(cols["id"]), **cols)
+        self.t, self.step, self.dt = float(attrs["time"]), int(attrs["step"]), float(attrs["dt"])
+        self.umax, self.nutmax = float(attrs["umax"]), float(attrs["nutmax"])
+        self.n_global = int(attrs["particles"])
+        self.mass_global = self.comm.sum([float(np.sum(owned.mass))])[0]
+        owned = self.rebalance(owned)
+        self._assemble(owned)
 
     # -- one force evaluation ------------------------------------------------------------------
 
@@ -169,9 +203,13 @@ class Simulation:
         self.timers["halo"] += time.perf_counter() - t0
 
     def _next_dt(self):
+        """Global step limit; the same Allreduce carries the not-finite flag and the stop
+        request of a signal, so that every rank stops after the same step."""
         ps = self.ps
         amax, umax, numax, bad = rate_maxima(ps.a, ps.v, ps.nu_t, ps.kind, ps.owned)
-        amax, umax, numax, bad = self.comm.max([amax, umax, numax, bad])
+        amax, umax, numax, bad, stop = self.comm.max([amax, umax, numax, bad,
+                                                      float(self.stop_requested)])
+        self.stop_agreed = stop > 0
         if bad:
             raise RunFailed(f"a velocity or acceleration is not finite at step {self.step}, "
                             f"t = {self.t:.6g} s (the run blew up; try a smaller cfl or larger c0)")
@@ -212,10 +250,11 @@ class Simulation:
         self.timers["integrate"] += time.perf_counter() - t0
         every = self.run_opts.balance_every
         if every and self.comm.size > 1 and (self.step + 1) % every == 0:
-            load = imbalance(self.comm, len(owned))
-            self.balance_log.append((self.step + 1, load))
+            load = imbalance(self.comm, float(np.sum(self.load(owned))))
             if load > self.run_opts.balance_threshold:
                 owned = self.rebalance(owned)
+            self.balance_log.append((self.step + 1, self.t + self.dt, load,
+                                     self.slabs.faces.tolist()))
         self._assemble(owned)
         acc, drho = self._evaluate()
         ps = self.ps
@@ -232,7 +271,7 @@ class Simulation:
     def attrs(self):
         return {"time": self.t, "step": self.step, "dt": self.dt, "dim": self.phys.dim,
                 "case": self.case.name, "parameters": self.parameters_json(),
-                "version": __version__}
+                "version": __version__, "umax": self.umax, "nutmax": self.nutmax}
 
     def parameters_json(self):
         return json.dumps({"case": dataclasses.asdict(self.case.p),

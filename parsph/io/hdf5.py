@@ -15,7 +15,6 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .. import __version__
 
 # dataset name -> particle column
 SNAPSHOT = {"id": "id", "kind": "kind", "position": "x", "velocity": "v", "density": "rho",
@@ -49,9 +48,12 @@ def _write(comm, path, ps, rows, attrs, datasets):
     return total
 
 
-def write_snapshot(comm, path, ps, attrs):
-    """Owned rows of `ps` into snapshot `path`, collectively; returns the global row count."""
-    return _write(comm, path, ps, ps.owned, attrs, {"particles": SNAPSHOT})
+def write_snapshot(comm, path, ps, attrs, fields=None):
+    """Owned rows of `ps` into snapshot `path`, collectively; returns the global row count.
+    `fields`: dataset names to write (id and position always), None for all."""
+    mapping = SNAPSHOT if fields is None else {
+        k: v for k, v in SNAPSHOT.items() if k in ("id", "position") or k in fields}
+    return _write(comm, path, ps, ps.owned, attrs, {"particles": mapping})
 
 
 def write_checkpoint(comm, path, ps, attrs):
@@ -59,13 +61,73 @@ def write_checkpoint(comm, path, ps, attrs):
     that a crash during the write leaves the previous checkpoint intact."""
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
-    total = _write(comm, tmp, ps, ps.owned, dict(attrs, complete=1),
+    total = _write(comm, tmp, ps, ps.owned, dict(attrs, complete=1, particles=comm.offset(
+                   int(np.count_nonzero(ps.owned)))[1]),
                    {"particles": SNAPSHOT, "state": STATE})
     comm.barrier()
     if comm.is_root:
         os.replace(tmp, path)
     comm.barrier()
     return total
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint that cannot be used (missing, truncated, incomplete)."""
+
+
+def check_checkpoint(path):
+    """Raise CheckpointError unless `path` is a complete checkpoint (serial h5py; any rank)."""
+    try:
+        with h5py.File(path, "r") as f:
+            if int(f.attrs.get("complete", 0)) != 1 or "state" not in f:
+                raise CheckpointError(f"{path} is not a complete checkpoint")
+            n = int(f.attrs["particles"])
+            for group, mapping in (("particles", SNAPSHOT), ("state", STATE)):
+                for name in mapping:
+                    if f[group][name].shape[0] != n:
+                        raise CheckpointError(f"{path}: /{group}/{name} has "
+                                              f"{f[group][name].shape[0]} rows, expected {n}")
+                    if n:
+                        f[group][name][n - 1]  # the last row must be readable
+    except CheckpointError:
+        raise
+    except (OSError, KeyError, ValueError) as e:
+        raise CheckpointError(f"checkpoint {path} is damaged or truncated: {e}") from None
+
+
+def latest_checkpoint(directory):
+    """The newest complete checkpoint in `directory` (by step), skipping damaged ones;
+    returns (path, [(skipped path, reason)])."""
+    skipped = []
+    for path in sorted(Path(directory).glob("*.h5"), reverse=True):
+        try:
+            check_checkpoint(path)
+            return path, skipped
+        except CheckpointError as e:
+            skipped.append((path, str(e)))
+    raise CheckpointError(f"no usable checkpoint in {directory}"
+                          + "".join(f"; skipped {p.name}: {why}" for p, why in skipped))
+
+
+def read_checkpoint(comm, path):
+    """This rank's contiguous block of rows of a checkpoint: (columns by particle column
+    name, root attributes). Rows go to their owners afterwards, by migration."""
+    with h5py.File(path, "r", driver="mpio", comm=comm.mpi) as f:
+        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+        n = int(attrs["particles"])
+        lo = n * comm.rank // comm.size
+        hi = n * (comm.rank + 1) // comm.size
+        cols = {}
+        for group, mapping in (("particles", SNAPSHOT), ("state", STATE)):
+            for dname, col in mapping.items():
+                cols[col] = f[group][dname][lo:hi]
+    return cols, attrs
+
+
+def load_attrs(path):
+    """Root attributes of a snapshot or checkpoint (serial h5py)."""
+    with h5py.File(path, "r") as f:
+        return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
 
 
 def load(path):

@@ -15,17 +15,20 @@ def _item(href, n, width, number, precision):
             f'Format="HDF">{href}</DataItem>')
 
 
-def write(path, snapshots):
-    """snapshots: list of (time, relative file name, particle count)."""
+def write(path, snapshots, fields=None):
+    """snapshots: list of (time, relative file name, particle count); fields: the attribute
+    names the snapshots hold (None: all)."""
     lines = ['<?xml version="1.0" ?>', '<Xdmf Version="3.0">', "<Domain>",
              '<Grid Name="particles" GridType="Collection" CollectionType="Temporal">']
     for time, rel, n in snapshots:
         lines.append(f'<Grid Name={quoteattr(rel)} GridType="Uniform">')
-        lines.append(f'<Time Value="{time!r}"/>')
+        lines.append(f'<Time Value="{float(time)!r}"/>')
         lines.append(f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>')
         lines.append('<Geometry GeometryType="XYZ">'
                      + _item(f"{rel}:/particles/position", n, 3, "Float", 8) + "</Geometry>")
         for name, kind, width, number, precision in FIELDS:
+            if fields is not None and name not in fields and name != "id":
+                continue
             lines.append(f'<Attribute Name="{name}" AttributeType="{kind}" Center="Node">'
                          + _item(f"{rel}:/particles/{name}", n, width, number, precision)
                          + "</Attribute>")

@@ -81,14 +81,22 @@ def balanced_faces(cost, size):
     return faces
 
 
+def predicted_imbalance(cost, faces):
+    """max/mean of the slab loads that faces would give for the per-column cost."""
+    cum = np.concatenate([[0.0], np.cumsum(cost)])
+    loads = cum[faces[1:]] - cum[faces[:-1]]
+    mean = loads.mean()
+    return float(loads.max() / mean) if mean > 0 else 1.0
+
+
 def column_histogram(comm, columns, ncol, weights=None):
     """Global per-column cost: local bincount, then one Allreduce."""
     local = np.bincount(np.clip(columns, 0, ncol - 1), weights=weights, minlength=ncol)
     return comm.sum(local.astype(np.float64))
 
 
-def imbalance(comm, n_owned):
-    """max/mean of the owned particle counts."""
-    mx = comm.max([float(n_owned)])[0]
-    mean = comm.sum([float(n_owned)])[0] / comm.size
+def imbalance(comm, load):
+    """max/mean over ranks of a per-rank load (e.g. the owned particle count)."""
+    mx = comm.max([float(load)])[0]
+    mean = comm.sum([float(load)])[0] / comm.size
     return mx / mean if mean > 0 else 1.0

@@ -16,7 +16,7 @@ def test_dam_break_load_stays_balanced(mpi_tmp_path):
     res = api.run("dam_break", mpi_tmp_path / "db", t_end=1.0, output_every=0.0, probe_every=0.05,
                   comm=Comm(comm), dx=0.07)
     log = res["sim"].balance_log
-    worst = max(load for _, load in log)
+    worst = max(entry[2] for entry in log)
     if comm.rank == 0:
         faces = res["sim"].slabs.faces.tolist()
         print(f"\ndam break to t = 1 s on 2 ranks: {len(log)} checks, worst max/mean {worst:.4f}, "

@@ -1,4 +1,3 @@
-import numpy as np
 import pytest
 
 from parsph import api
@@ -12,7 +11,3 @@ def run_case(tmp_path):
         res = api.run(case, tmp_path / case, **kw)
         return load(res["snapshots"][-1]), res
     return _run
-
-
-def rel_l2(value, exact):
-    return float(np.sqrt(np.sum((value - exact) ** 2) / np.sum(exact ** 2)))

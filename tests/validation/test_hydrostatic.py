@@ -4,7 +4,7 @@ layers), no fluid particle in or through a wall; probes read rho g d and the dep
 import numpy as np
 import pytest
 
-from conftest import rel_l2
+from errors import rel_l2
 
 
 @pytest.mark.parametrize("dim,wall", [(2, "adami"), (3, "adami")])

@@ -3,7 +3,7 @@ The 3-D run checks the 2(d+2) viscous coefficient (with 8 instead of 10 it misse
 
 import pytest
 
-from conftest import rel_l2
+from errors import rel_l2
 
 
 @pytest.mark.parametrize("dim,dx", [(2, 5e-5), (3, 1e-3 / 12)])

@@ -1,0 +1,1 @@
+"""Figures from output directories (matplotlib, PNG): `python -m parsph.post WHAT DIR`."""

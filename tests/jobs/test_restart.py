@@ -1,0 +1,58 @@
+"""Checkpoint and restart on any number of ranks, bit for bit; damaged checkpoints."""
+
+import shutil
+
+import h5py
+import pytest
+
+from jobrun import assert_same_state, mpirun
+
+CASE = ["dam_break", "--set", "dx=0.08"]
+M = 25
+
+
+def ckpt(out, step):
+    return out / "checkpoints" / f"dam_break_{step:08d}.h5"
+
+
+@pytest.mark.parametrize("first,second", [(2, 3), (3, 1)])
+def test_restart_on_other_rank_count_is_bit_for_bit(tmp_path, first, second):
+    whole = tmp_path / "whole"
+    r = mpirun(first, *CASE, "--max-steps", str(2 * M), "--out", str(whole), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    split = tmp_path / "split"
+    r = mpirun(first, *CASE, "--max-steps", str(M), "--out", str(split), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    r = mpirun(second, *CASE, "--max-steps", str(2 * M), "--out", str(split),
+               "--restart", "latest", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "restarted from" in r.stderr
+    assert_same_state(ckpt(whole, 2 * M), ckpt(split, 2 * M))
+    print(f"{first} ranks x {2 * M} steps == {first} ranks x {M} + {second} ranks x {M}: identical")
+
+
+def test_truncated_checkpoint_is_detected_and_latest_falls_back(tmp_path):
+    out = tmp_path / "run"
+    r = mpirun(2, *CASE, "--max-steps", "20", "--checkpoint-every", "0.002", "--out", str(out),
+               cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    files = sorted((out / "checkpoints").glob("*.h5"))
+    assert len(files) >= 2
+    newest, previous = files[-1], files[-2]
+    keep = tmp_path / "copy.h5"
+    shutil.copy(newest, keep)
+    with open(newest, "r+b") as f:
+        f.truncate(newest.stat().st_size // 2)
+    r = mpirun(2, *CASE, "--max-steps", "20", "--out", str(out), "--restart", str(newest),
+               cwd=tmp_path)
+    assert r.returncode == 2
+    assert "damaged or truncated" in r.stderr
+    r = mpirun(2, *CASE, "--max-steps", "20", "--out", str(out), "--restart", "latest",
+               cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert f"skipping checkpoint {newest}" in r.stderr
+    assert f"restarted from {previous}" in r.stderr
+    # the continued run ends where the lost checkpoint was, with the same state
+    assert_same_state(keep, newest)
+    with h5py.File(newest) as f:
+        assert f.attrs["step"] == 20
