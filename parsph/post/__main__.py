@@ -1,19 +1,33 @@
-"""python -m parsph.post balance DIR   (slab faces and load over time -> DIR/balance.png)"""
+"""Figures from output directories:
+
+    python -m parsph.post balance DIR      slab faces and load over time -> DIR/balance.png
+    python -m parsph.post dam_break DIR    SPHERIC Test 2 against the experiment -> DIR/*.png
+"""
 
 import argparse
+import json
 import sys
 
-from . import balance
+from . import balance, dam_break
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m parsph.post", description=__doc__)
-    ap.add_argument("what", choices=("balance",))
+    ap = argparse.ArgumentParser(prog="python -m parsph.post", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=("balance", "dam_break"))
     ap.add_argument("dir")
-    ap.add_argument("--png", help="output file (default DIR/WHAT.png)")
+    ap.add_argument("--png", help="balance: output file (default DIR/balance.png)")
+    ap.add_argument("--data", default=str(dam_break.DATA), help="dam_break: measured series")
+    ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
+                    help="dam_break: another run to draw in the same figures")
     args = ap.parse_args(argv)
-    png = balance.figure(args.dir, args.png)
-    sys.stdout.write(f"wrote {png}\n")
+    if args.what == "balance":
+        sys.stdout.write(f"wrote {balance.figure(args.dir, args.png)}\n")
+        return 0
+    runs = dict(item.split("=", 1) for item in args.compare)
+    result = dam_break.figures(args.dir, args.data, runs or None)
+    sys.stdout.write(json.dumps(result, indent=2) + "\n")
+    sys.stdout.write(f"wrote {args.dir}/heights.png, pressures.png, side_view.png, metrics.json\n")
     return 0
 
 
