@@ -120,7 +120,7 @@ class Runner:
         self.signal_name = signal.Signals(signum).name
 
     def run(self):
-        sim, o = self.sim, self.opts
+        sim = self.sim
         comm = sim.comm
         self._prepare_dirs()
         root = comm.is_root

@@ -22,8 +22,14 @@ from .io import hdf5
 from .kernels import NAMES as KERNELS
 from .kernels import sigma
 from .neighbours import Grid, build
-from .parallel.decomposition import (Slabs, balanced_faces, check_fits, column_histogram,
-                                     imbalance, predicted_imbalance)
+from .parallel.decomposition import (
+    Slabs,
+    balanced_faces,
+    check_fits,
+    column_histogram,
+    imbalance,
+    predicted_imbalance,
+)
 from .parallel.halo import Halo
 from .particles import FLUID, HALO_LATE, STATE, Particles
 from .physics.continuity import DDT
@@ -181,7 +187,8 @@ class Simulation:
             self._late_update(("p", "rho", "vw"))
         if ph.les:
             eddy_viscosity_pass(ps.x, ps.v, ps.vw, ps.rho, ps.mass, ps.kind, ps.owned, cl.cell,
-                                cl.ranges, ph.h, self.kern, self.sig, ph.cs, self.adami, ps.nu_t)
+                                cl.ranges, ph.dim, ph.h, self.kern, self.sig, ph.cs, self.adami,
+                                ps.nu_t)
             self._late_update(("nu_t",))
         t1 = time.perf_counter()
         acc = np.zeros((len(ps), 3))

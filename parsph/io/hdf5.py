@@ -15,7 +15,6 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-
 # dataset name -> particle column
 SNAPSHOT = {"id": "id", "kind": "kind", "position": "x", "velocity": "v", "density": "rho",
             "pressure": "p", "mass": "mass", "nu_t": "nu_t"}

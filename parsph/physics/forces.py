@@ -17,38 +17,9 @@ from ..kernels import dw
 from ..neighbours import separation
 from ..particles import FLUID, WALL
 from .continuity import DDT_NONE, diffusion_term, divergence_term
+from .correction import correction_matrix
 from .momentum import pressure_factor, viscous_factor
 from .shifting import surface_threshold
-
-
-@nb.njit(cache=True, inline="always")
-def correction_matrix(x, rho, mass, ranges, c, a, h, kern, sig, dim):
-    """Bonet & Lok (1999) gradient correction L = M^-1, M_jk = -sum_b V_b r_j r_k W'/r,
-    as its 6 symmetric components; the identity where M is near singular."""
-    r2max = 4.0 * h * h
-    m00 = m01 = m02 = m11 = m12 = m22 = 0.0
-    for k in range(9):
-        for b in range(ranges[c, k, 0], ranges[c, k, 1]):
-            rx, ry, rz, r2 = separation(x, a, b)
-            if r2 >= r2max or r2 == 0.0:
-                continue
-            r = math.sqrt(r2)
-            f = mass[b] / rho[b] * dw(r, h, kern, sig) / r
-            m00 -= f * rx * rx
-            m01 -= f * rx * ry
-            m02 -= f * rx * rz
-            m11 -= f * ry * ry
-            m12 -= f * ry * rz
-            m22 -= f * rz * rz
-    if dim == 2:
-        m22 = 1.0
-    det = (m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02)
-           + m02 * (m01 * m12 - m11 * m02))
-    if not det > 1e-3 * m00 * m11 * m22:
-        return 1.0, 0.0, 0.0, 1.0, 0.0, 1.0
-    return ((m11 * m22 - m12 * m12) / det, (m02 * m12 - m01 * m22) / det,
-            (m01 * m12 - m02 * m11) / det, (m00 * m22 - m02 * m02) / det,
-            (m01 * m02 - m00 * m12) / det, (m00 * m11 - m01 * m01) / det)
 
 
 @nb.njit(cache=True, parallel=True)

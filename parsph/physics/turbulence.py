@@ -5,10 +5,10 @@
     S_ij = ((grad u)_ij + (grad u)_ji) / 2,      |S| = sqrt(2 S_ij S_ij)
     nu_T,a = (Cs h)^2 |S_a|
 
-The gradient is renormalised by the kernel-gradient correction of Bonet & Lok (1999),
-grad u = G M^-1 with M_jk = sum_b V_b (x_b - x_a)_j dW_ab/dx_a,k, so that a linear velocity
-field gives its exact strain rate even on a coarse lattice (h = 1.3 dx loses 2-3 % without
-it). Where M is near singular (a particle with few neighbours) the raw gradient is used.
+The gradient is renormalised by the kernel-gradient correction of Bonet & Lok (1999; see
+correction.py), grad u = G M^-1, so that a linear velocity field gives its exact strain
+rate even on a coarse lattice (h = 1.3 dx loses 2-3 % without it). Where M is near
+singular (a particle with few neighbours) the raw gradient is used.
 
 Units: u in m/s, h in m, nu_T in m^2/s. The filter width is h, as in the seed.
 """
@@ -20,6 +20,7 @@ import numba as nb
 from ..kernels import dw
 from ..neighbours import separation
 from ..particles import FLUID, WALL
+from .correction import sym3_inverse
 
 
 @nb.njit(cache=True, inline="always")
@@ -32,15 +33,9 @@ def strain_norm(g00, g01, g02, g10, g11, g12, g20, g21, g22):
     return math.sqrt(2.0 * ss)
 
 
-@nb.njit(cache=True, inline="always")
-def _det3(m00, m01, m02, m11, m12, m22):
-    return (m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02)
-            + m02 * (m01 * m12 - m11 * m02))
-
-
 @nb.njit(cache=True, parallel=True)
 def eddy_viscosity_pass(x, v, vw, rho, mass, kind, owned, cell, ranges,
-                        h, kern, sig, cs, adami, nu_t):
+                        dim, h, kern, sig, cs, adami, nu_t):
     """nu_t of every owned fluid row (0 on walls). Wall neighbours contribute their wall
     velocity: the extrapolated one (vw) for the generalised boundary, else their own."""
     n = x.shape[0]
@@ -85,21 +80,12 @@ def eddy_viscosity_pass(x, v, vw, rho, mass, kind, owned, cell, ranges,
                 m11 -= f * ry * ry
                 m12 -= f * ry * rz
                 m22 -= f * rz * rz
-        if m22 == 0.0:  # 2-D: the z block is the identity
-            m22 = 1.0
-        det = _det3(m00, m01, m02, m11, m12, m22)
-        if det > 1e-3 * m00 * m11 * m22:
-            # symmetric inverse of M, then G <- G M^-1 row by row
-            i00 = (m11 * m22 - m12 * m12) / det
-            i01 = (m02 * m12 - m01 * m22) / det
-            i02 = (m01 * m12 - m02 * m11) / det
-            i11 = (m00 * m22 - m02 * m02) / det
-            i12 = (m01 * m02 - m00 * m12) / det
-            i22 = (m00 * m11 - m01 * m01) / det
-            g00, g01, g02 = (g00 * i00 + g01 * i01 + g02 * i02, g00 * i01 + g01 * i11 + g02 * i12,
-                             g00 * i02 + g01 * i12 + g02 * i22)
-            g10, g11, g12 = (g10 * i00 + g11 * i01 + g12 * i02, g10 * i01 + g11 * i11 + g12 * i12,
-                             g10 * i02 + g11 * i12 + g12 * i22)
-            g20, g21, g22 = (g20 * i00 + g21 * i01 + g22 * i02, g20 * i01 + g21 * i11 + g22 * i12,
-                             g20 * i02 + g21 * i12 + g22 * i22)
+        # G <- G M^-1, row by row (M^-1 is the identity where M is near singular)
+        i00, i01, i02, i11, i12, i22 = sym3_inverse(m00, m01, m02, m11, m12, m22, dim)
+        g00, g01, g02 = (g00 * i00 + g01 * i01 + g02 * i02, g00 * i01 + g01 * i11 + g02 * i12,
+                         g00 * i02 + g01 * i12 + g02 * i22)
+        g10, g11, g12 = (g10 * i00 + g11 * i01 + g12 * i02, g10 * i01 + g11 * i11 + g12 * i12,
+                         g10 * i02 + g11 * i12 + g12 * i22)
+        g20, g21, g22 = (g20 * i00 + g21 * i01 + g22 * i02, g20 * i01 + g21 * i11 + g22 * i12,
+                         g20 * i02 + g21 * i12 + g22 * i22)
         nu_t[a] = lc2 * strain_norm(g00, g01, g02, g10, g11, g12, g20, g21, g22)

@@ -4,7 +4,6 @@ import shutil
 
 import h5py
 import pytest
-
 from jobrun import assert_same_state, mpirun
 
 CASE = ["dam_break", "--set", "dx=0.08"]

@@ -7,7 +7,6 @@ import time
 
 import h5py
 import pytest
-
 from jobrun import ENV, MPIRUN, assert_same_state, command, mpirun
 
 CASE = ["dam_break", "--set", "dx=0.08"]

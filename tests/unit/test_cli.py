@@ -6,8 +6,8 @@ import sys
 
 import pytest
 
-from parsph.config import ConfigError, resolve
 from parsph.case import load
+from parsph.config import ConfigError, resolve
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

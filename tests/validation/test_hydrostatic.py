@@ -3,7 +3,6 @@ layers), no fluid particle in or through a wall; probes read rho g d and the dep
 
 import numpy as np
 import pytest
-
 from errors import rel_l2
 
 

@@ -5,13 +5,13 @@ import math
 import numpy as np
 
 from parsph import api
+from parsph.geometry import lattice
 from parsph.kernels import NAMES, sigma
 from parsph.neighbours import Grid, build
 from parsph.parallel.comm import Comm
 from parsph.parallel.decomposition import Slabs
 from parsph.parallel.halo import Halo
 from parsph.particles import Particles
-from parsph.geometry import lattice
 from parsph.physics.turbulence import eddy_viscosity_pass
 
 
@@ -32,7 +32,7 @@ def test_eddy_viscosity_of_linear_shear():
     rows.permute(order)
     kern = NAMES["wendland"]
     eddy_viscosity_pass(rows.x, rows.v, rows.vw, rows.rho, rows.mass, rows.kind, rows.owned,
-                        cells.cell, cells.ranges, h, kern, sigma(kern, 2, h), cs, False, rows.nu_t)
+                        cells.cell, cells.ranges, 2, h, kern, sigma(kern, 2, h), cs, False, rows.nu_t)
     interior = np.all((rows.x[:, :2] > 3 * h) & (rows.x[:, :2] < 0.3 - 3 * h), axis=1)
     expected = (cs * h) ** 2 * gamma
     err = np.max(np.abs(rows.nu_t[interior] / expected - 1))

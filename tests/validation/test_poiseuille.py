@@ -2,7 +2,6 @@
 The 3-D run checks the 2(d+2) viscous coefficient (with 8 instead of 10 it misses by 25 %)."""
 
 import pytest
-
 from errors import rel_l2
 
 
