@@ -5,7 +5,8 @@
 Writes DIR/heights.png (H1..H4), DIR/pressures.png (P1..P8), DIR/side_view.png (fluid near
 y = 0.5 coloured by |u| at a few times) and DIR/metrics.json: the front arrival time at each
 gauge (first time the height exceeds 0.01 m), the RMS height error over 0..2 s, and the peak
-of P1..P4 in 0.3..1 s with its time, for the simulation and the experiment.
+of P1..P4 in 0.3..1 s with its time, raw and after a 10 ms moving average, for the
+simulation and the experiment.
 """
 
 import json
@@ -20,6 +21,7 @@ DATA = CASES_DIR / "data" / "spheric_test2_exp.dat"
 GAUGES = ("H1", "H2", "H3", "H4")
 SENSORS = tuple(f"P{k}" for k in range(1, 9))
 ARRIVAL = 0.01  # m: the height that marks the front's arrival at a gauge
+SMOOTH = 0.01  # s: moving-average window for the filtered pressure peak
 
 
 def experiment(path=DATA):
@@ -53,6 +55,16 @@ def peak(t, p, lo=0.3, hi=1.0):
     return float(p[k]), float(t[m][k])
 
 
+def smooth(t, p, window=SMOOTH):
+    """Centred moving average of p over `window` seconds (uniform sampling assumed)."""
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else window
+    n = max(1, int(round(window / dt)))
+    if n == 1:
+        return p
+    kernel = np.ones(n) / n
+    return np.convolve(np.nan_to_num(p), kernel, mode="same")
+
+
 def metrics(sim, exp, t_max=2.0):
     out = {"t_end": float(sim["t"][-1])}
     upto = min(t_max, sim["t"][-1])
@@ -65,8 +77,12 @@ def metrics(sim, exp, t_max=2.0):
                   "rms_window_s": [0.0, float(upto)]}
     for p in SENSORS[:4]:
         ps, ts = peak(sim["t"], sim[p])
+        pf, tf = peak(sim["t"], smooth(sim["t"], sim[p]))
         pe, te = peak(exp["t"], exp[p])
-        out[p] = {"peak_sim_Pa": ps, "time_sim_s": ts, "peak_exp_Pa": pe, "time_exp_s": te}
+        pef, tef = peak(exp["t"], smooth(exp["t"], exp[p]))
+        out[p] = {"peak_sim_Pa": ps, "time_sim_s": ts, "peak_exp_Pa": pe, "time_exp_s": te,
+                  "peak_sim_smoothed_Pa": pf, "time_sim_smoothed_s": tf,
+                  "peak_exp_smoothed_Pa": pef, "time_exp_smoothed_s": tef}
     return out
 
 
