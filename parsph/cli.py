@@ -14,7 +14,6 @@ others waiting in a collective.
 """
 
 import argparse
-import dataclasses
 import json
 import logging
 import sys
@@ -112,17 +111,14 @@ def parse(argv):
         if bad:
             raise ConfigError(f"--fields: unknown field {bad[0]!r}; the fields are: "
                               + ", ".join(SNAPSHOT))
-    run = RunOptions(t_end=params.t_end,
-                     max_steps=args.max_steps if args.max_steps is not None else 0,
+    given = {"max_steps": args.max_steps, "checkpoint_every": args.checkpoint_every,
+             "progress_every": args.progress_every, "slab_axis": args.slab_axis,
+             "balance_every": args.balance_every, "balance_threshold": args.balance_threshold,
+             "balance_cost": args.balance_cost}
+    run = RunOptions(t_end=params.t_end, fields=fields,
                      output_every=_pick(args.output_every, cls.output_every),
-                     checkpoint_every=_pick(args.checkpoint_every, 0.0),
                      probe_every=_pick(args.probe_every, cls.probe_every),
-                     progress_every=_pick(args.progress_every, 10.0),
-                     slab_axis=_pick(args.slab_axis, "auto"),
-                     balance_every=_pick(args.balance_every, 20),
-                     balance_threshold=_pick(args.balance_threshold, 1.05),
-                     balance_cost=_pick(args.balance_cost, "particles"),
-                     fields=fields)
+                     **{k: v for k, v in given.items() if v is not None})
     check(run)
     return "run", (cls(params), run, out, restart)
 
@@ -144,16 +140,9 @@ def _checkpoint_path(arg, out):
 
 def _restart_params(cls, path, overrides):
     """The checkpoint's case parameters, with the command line's --set values on top."""
-    from .config import from_dict, parse_value
     from .io.hdf5 import load_attrs
     stored = json.loads(load_attrs(path)["parameters"])["case"]
-    fields = {f.name: f for f in dataclasses.fields(cls.Params)}
-    values = dict(stored)
-    for name, text in overrides.items():
-        if name not in fields:
-            raise ConfigError(f"unknown parameter {name!r}; the parameters are: " + ", ".join(fields))
-        values[name] = parse_value(fields[name], text)
-    return from_dict(cls.Params, values)
+    return resolve(cls.Params, overrides, base=stored)
 
 
 def _pick(value, default):

@@ -94,8 +94,9 @@ def check(obj):
                                   f"allowed: {allowed(f)}")
 
 
-def resolve(cls, overrides=None):
-    """An instance of dataclass `cls` with NAME=VALUE overrides (dict of strings) applied."""
+def resolve(cls, overrides=None, base=None):
+    """An instance of dataclass `cls` with NAME=VALUE overrides (dict of strings) applied on
+    top of `base` (typed values, e.g. a checkpoint's parameters) or of the defaults."""
     overrides = dict(overrides or {})
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(overrides) - set(fields))
@@ -103,9 +104,7 @@ def resolve(cls, overrides=None):
         raise ConfigError(f"unknown parameter {unknown[0]!r}; the parameters are: "
                           + ", ".join(fields))
     values = {name: parse_value(fields[name], text) for name, text in overrides.items()}
-    obj = cls(**values)
-    check(obj)
-    return obj
+    return from_dict(cls, {**(base or {}), **values})
 
 
 def from_dict(cls, data):

@@ -130,8 +130,7 @@ class Simulation:
                           x=init.x[mine], v=init.v[mine], rho=init.rho[mine],
                           mass=init.mass[mine])
         self._check_positions(owned)
-        self.n_global, self.mass_global = self.comm.sum([float(len(owned)), float(np.sum(owned.mass))])
-        self.n_global = int(self.n_global)
+        self.n_global = int(self.comm.sum_int([len(owned)])[0])
         owned = self.rebalance(owned)
         self._assemble(owned)
         acc, drho = self._evaluate()
@@ -154,7 +153,6 @@ class Simulation:
         self.t, self.step, self.dt = float(attrs["time"]), int(attrs["step"]), float(attrs["dt"])
         self.umax, self.nutmax = float(attrs["umax"]), float(attrs["nutmax"])
         self.n_global = int(attrs["particles"])
-        self.mass_global = self.comm.sum([float(np.sum(owned.mass))])[0]
         owned = self.rebalance(owned)
         self._assemble(owned)
 
