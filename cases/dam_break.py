@@ -13,8 +13,12 @@ Reference: K.M.T. Kleefsman et al., J. Comput. Phys. 206 (2005) 363-393; the mea
 series is in ../shared/data/spheric_test2/ (its README explains the H columns). The seed's
 authors' SPH set-up used dx = 0.55/30 m (108,540 fluid particles).
 Run: mpirun -n 2 python -m parsph dam_break
+Geometry: water, tank and box are where the experiment has them at every spacing: the water
+and the box are lattices stretched to fit their boxes exactly (spacing within dx / (2n) of
+dx, n the count along an axis), the tank walls start half a spacing outside its faces.
 Cost: dx = 0.04 m (default): 10,850 fluid + 33,466 wall particles, 8,490 steps to t = 2 s;
-dx = 0.0275 (0.55/20): 32,400 fluid + 68,318 wall particles, about 12,400 steps to 2 s
+dx = 0.0275 (0.55/20): 32,400 fluid + 68,508 wall particles, about 12,400 steps to 2 s;
+dx = 0.55/30 (the seed's): 110,550 fluid + 151,692 wall particles
 (docs/validation/dam_break.md gives the wall times).
 """
 
@@ -25,7 +29,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, hydrostatic_density, lattice, wall_layers
+from parsph.geometry import combine, hydrostatic_density, lattice, volumes, wall_layers
 from parsph.particles import WALL
 from parsph.physics.model import Physics
 from parsph.probes import HeightGauge, PointProbe
@@ -79,18 +83,14 @@ class DamBreak(Case):
 
     def particles(self, region=None):
         p = self.p
-        nx = round(1.228 / p.dx)
-        ny = round(TANK[1] / p.dx)
-        nz = round(COLUMN_HEIGHT / p.dx)
-        fluid = lattice((TANK[0] - nx * p.dx, 0.0, 0.0), (TANK[0], ny * p.dx, nz * p.dx), p.dx, 3,
-                        region)
+        fluid = lattice((COLUMN_X0, 0.0, 0.0), (TANK[0], TANK[1], COLUMN_HEIGHT), p.dx, 3, region)
         tank = wall_layers((0.0, 0.0, 0.0), (TANK[0], TANK[1], WALL_HEIGHT), p.dx, self.layers(), 3,
                            [(True, True), (True, True), (True, False)], region)
         box = lattice(BOX_LO, BOX_HI, p.dx, 3, region, kind=WALL)
         x, ids, kind = combine(fluid, tank, box)
         depth = np.where(x[:, 0] >= COLUMN_X0, np.maximum(COLUMN_HEIGHT - x[:, 2], 0.0), 0.0)
         rho = hydrostatic_density(depth, 1000.0, p.c0, 7.0, G)
-        mass = np.full(len(x), 1000.0 * p.dx ** 3)
+        mass = 1000.0 * volumes(3, fluid, tank, box)
         return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
 
     def probes(self):

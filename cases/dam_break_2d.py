@@ -18,7 +18,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, hydrostatic_density, lattice, wall_layers
+from parsph.geometry import combine, hydrostatic_density, lattice, volumes, wall_layers
 from parsph.physics.model import Physics
 from parsph.probes import Clock, Front
 
@@ -72,7 +72,7 @@ class DamBreak2D(Case):
         # hydrostatic density in the column, and in the walls beneath and beside it
         depth = np.where(x[:, 0] < p.a, np.maximum(p.height - x[:, 1], 0.0), 0.0)
         rho = hydrostatic_density(depth, 1000.0, p.c0, 7.0, G)
-        mass = np.full(len(x), 1000.0 * p.dx ** 2)
+        mass = 1000.0 * volumes(2, fluid, walls)
         return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
 
     def probes(self):

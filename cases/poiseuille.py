@@ -17,7 +17,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, lattice, wall_layers
+from parsph.geometry import combine, lattice, volumes, wall_layers
 from parsph.physics.model import Physics
 
 
@@ -72,4 +72,5 @@ class Poiseuille(Case):
         walls = wall_layers(lo, hi, p.dx, math.ceil(2 * p.h_over_dx), p.dim, closed, region)
         x, ids, kind = combine(fluid, walls)
         rho = np.full(len(x), 1000.0)
-        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=rho * p.dx ** p.dim, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho,
+                       mass=rho * volumes(p.dim, fluid, walls), kind=kind)

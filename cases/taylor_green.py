@@ -45,6 +45,15 @@ def decay(t, p):
     return math.exp(-8.0 * math.pi ** 2 * nu * t / p.length ** 2)
 
 
+def mode(x, p):
+    """The vortex mode (n, 3) at positions x (m): the exact velocity at t = 0 over u0."""
+    k = 2.0 * math.pi / p.length
+    out = np.zeros_like(x)
+    out[:, 0] = -np.cos(k * x[:, 0]) * np.sin(k * x[:, 1])
+    out[:, 1] = np.sin(k * x[:, 0]) * np.cos(k * x[:, 1])
+    return out
+
+
 class TaylorGreen(Case):
     Params = Params
     output_every = 0.25
@@ -68,14 +77,12 @@ class TaylorGreen(Case):
         pts = lattice((0.0, 0.0, 0.0), (p.length, p.length, 0.0), dx, 2, region)
         x = pts.x
         k = 2.0 * math.pi / p.length
-        v = np.zeros_like(x)
-        v[:, 0] = -p.u0 * np.cos(k * x[:, 0]) * np.sin(k * x[:, 1])
-        v[:, 1] = p.u0 * np.sin(k * x[:, 0]) * np.cos(k * x[:, 1])
+        v = p.u0 * mode(x, p)
         rho0 = 1000.0
         pressure = -rho0 * p.u0 ** 2 / 4.0 * (np.cos(2 * k * x[:, 0]) + np.cos(2 * k * x[:, 1]))
         b = rho0 * p.c0 ** 2 / 7.0
         rho = rho0 * (pressure / b + 1.0) ** (1.0 / 7.0)
-        mass = np.full(len(x), rho0 * dx * dx)
+        mass = np.full(len(x), rho0 * pts.volume(2))
         return Initial(id=pts.index, x=x, v=v, rho=rho, mass=mass,
                        kind=np.full(len(x), FLUID, dtype=np.uint8))
 

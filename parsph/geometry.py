@@ -17,12 +17,17 @@ from .particles import FLUID, WALL
 @dataclass
 class Points:
     """Positions x (n, 3), index within the block's full lattice, size of that index space,
-    and particle kind."""
+    particle kind, and the lattice spacing per axis (m; 0 beyond the block's dimensions)."""
 
     x: np.ndarray
     index: np.ndarray
     size: int
     kind: int = FLUID
+    spacing: tuple = (0.0, 0.0, 0.0)
+
+    def volume(self, dim):
+        """Volume (m^3, or area in 2-D) of one lattice cell: the particle's share."""
+        return float(np.prod(self.spacing[:dim]))
 
 
 @dataclass
@@ -40,7 +45,7 @@ class Region:
         return (c >= self.lo) & (c < self.hi)
 
 
-def _product(axes, dim, region, kind):
+def _product(axes, dim, region, kind, spacing=(0.0, 0.0, 0.0)):
     """Points of the product of per-axis coordinate arrays, x fastest, within region."""
     axes = list(axes) + [np.zeros(1)] * (3 - len(axes))
     shape = [len(a) for a in axes]
@@ -52,16 +57,29 @@ def _product(axes, dim, region, kind):
     i, j, k = i.ravel(), j.ravel(), k.ravel()
     x = np.column_stack([axes[0][i], axes[1][j], axes[2][k]])
     index = (i + shape[0] * (j + shape[1] * k)).astype(np.int64)
-    return Points(x, index, size, kind)
+    return Points(x, index, size, kind, tuple(spacing))
+
+
+def fitted(length, dx):
+    """(count, spacing) of a row of cells that fills `length` (m) exactly with a spacing as
+    close to dx as a whole count allows: round(length / dx) cells (at least one), so the
+    spacing is within dx / (2 count) of dx."""
+    n = max(1, int(round(length / dx)))
+    return n, length / n
 
 
 def lattice(lo, hi, dx, dim, region=None, kind=FLUID):
-    """Cell-centred lattice of spacing dx filling the box [lo, hi] (m); in 2-D z = 0."""
+    """Cell-centred lattice filling the box [lo, hi] (m) exactly: along each axis the
+    spacing is dx stretched to fit (`fitted`), so the outer particles sit half a spacing
+    inside every face and the cells' volume sums to the box's (Points.volume gives a
+    particle's share). In 2-D z = 0."""
     axes = []
+    spacing = [0.0, 0.0, 0.0]
     for ax in range(dim):
-        n = int(np.floor((hi[ax] - lo[ax]) / dx + 1e-9))
-        axes.append(lo[ax] + dx * (np.arange(n) + 0.5))
-    return _product(axes, dim, region, kind)
+        n, step = fitted(hi[ax] - lo[ax], dx)
+        axes.append(lo[ax] + step * (np.arange(n) + 0.5))
+        spacing[ax] = step
+    return _product(axes, dim, region, kind, spacing)
 
 
 def inside(points, lo, hi, dim):
@@ -77,13 +95,13 @@ def wall_layers(inner_lo, inner_hi, dx, layers, dim, closed=None, region=None):
     they sit at dx/2, 3dx/2, ... outside the inner faces, and between the faces on a lattice
     whose spacing is dx stretched to fit the box exactly, so that fluid and wall particles
     are about dx apart across every wall. `closed` is a per-axis pair (low side, high side);
-    an open side (the top of a tank, a periodic axis) gets no wall."""
+    an open side (the top of a tank, a periodic axis) gets no wall. Their volume is taken as
+    dx^dim (Points.spacing is the nominal dx)."""
     closed = closed or [(True, True)] * dim
     axes = []
     for ax in range(dim):
         lo, hi = float(inner_lo[ax]), float(inner_hi[ax])
-        n = max(1, int(round((hi - lo) / dx)))
-        step = (hi - lo) / n
+        n, step = fitted(hi - lo, dx)
         parts = [lo + step * (np.arange(n) + 0.5)]
         if closed[ax][0]:
             parts.insert(0, lo - dx * (np.arange(layers)[::-1] + 0.5))
@@ -92,7 +110,8 @@ def wall_layers(inner_lo, inner_hi, dx, layers, dim, closed=None, region=None):
         axes.append(np.concatenate(parts))
     pts = _product(axes, dim, region, WALL)
     keep = ~inside(pts.x, inner_lo, inner_hi, dim)
-    return Points(pts.x[keep], pts.index[keep], pts.size, WALL)
+    nominal = tuple(float(dx) if ax < dim else 0.0 for ax in range(3))
+    return Points(pts.x[keep], pts.index[keep], pts.size, WALL, nominal)
 
 
 def combine(*blocks):
@@ -105,6 +124,12 @@ def combine(*blocks):
         kinds.append(np.full(len(b.x), b.kind, dtype=np.uint8))
         offset += b.size
     return np.concatenate(xs), np.concatenate(ids), np.concatenate(kinds)
+
+
+def volumes(dim, *blocks):
+    """Every point's volume (m^3, area in 2-D), in the order of combine(*blocks): its
+    block's lattice cell (wall layers count dx^dim)."""
+    return np.concatenate([np.full(len(b.x), b.volume(dim)) for b in blocks])
 
 
 def hydrostatic_density(depth, rho0, c0, gamma, g):

@@ -1,18 +1,13 @@
 """2-D dam break: the surge front in Martin & Moyce's units, against their measurements."""
 
-import importlib.util
-
 import numpy as np
-
-from parsph.case import CASES_DIR
+from errors import case_module
 
 
 def test_surge_front(run_case, tmp_path):
     snap, res = run_case("dam_break_2d", t_end=0.6)
     data = np.genfromtxt(tmp_path / "dam_break_2d" / "probes.csv", delimiter=",", names=True)
-    spec = importlib.util.spec_from_file_location("db2", CASES_DIR / "dam_break_2d.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = case_module("dam_break_2d")
     T, Z = data["T_"], data["Z_"]
     assert np.all(np.diff(T) > 0)
     print("   T    Z(exp)  Z(SPH)  ratio")
