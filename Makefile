@@ -16,8 +16,11 @@ bootstrap:
 demo: bootstrap
 	$(MPIRUN) -n 2 $(PY) -m parsph dam_break --t-end 1.0 --out output/dam_break --balance-cost work --progress-every 20
 	$(PY) -m parsph.post dam_break output/dam_break > output/dam_break/metrics.txt
+	@if $(PY) -c 'from parsph.post.view import check; check()' 2>/dev/null; then \
+	    $(PY) -m parsph.post view output/dam_break --time 0.6; \
+	else echo "no ParaView pvbatch (or no display/Xvfb): the 3-D view view_0.6s.png is left out"; fi
 	@echo "demo output: output/dam_break (open dam_break.xdmf in ParaView); figures:"
-	@echo "  output/dam_break/heights.png pressures.png side_view.png metrics.json"
+	@echo "  output/dam_break/heights.png pressures.png side_view.png metrics.json view_0.6s.png"
 
 test-serial: bootstrap
 	$(PY) -m pytest -q --color=no -p no:cacheprovider tests/unit tests/validation tests/jobs

@@ -13,7 +13,7 @@ from .simulation import Simulation
 
 def run(case, out, t_end=None, max_steps=0, output_every=None, checkpoint_every=0.0,
         probe_every=None, comm=None, balance_every=20, balance_threshold=1.05,
-        balance_cost="particles", **params):
+        balance_cost="particles", keep_checkpoints=3, **params):
     cls = case_mod.load(case)
     defaults = {f.name: f.default for f in dataclasses.fields(cls.Params)}
     values = dict(defaults, **params)
@@ -22,7 +22,7 @@ def run(case, out, t_end=None, max_steps=0, output_every=None, checkpoint_every=
     p = from_dict(cls.Params, values)
     opts = RunOptions(t_end=p.t_end, max_steps=max_steps,
                       output_every=cls.output_every if output_every is None else output_every,
-                      checkpoint_every=checkpoint_every,
+                      checkpoint_every=checkpoint_every, keep_checkpoints=keep_checkpoints,
                       probe_every=cls.probe_every if probe_every is None else probe_every,
                       balance_every=balance_every, balance_threshold=balance_threshold,
                       balance_cost=balance_cost, progress_every=1e9)

@@ -3,19 +3,20 @@
     python -m parsph --list
     python -m parsph CASE --help
     python -m parsph CASE [--set NAME=VALUE ...] [--out DIR] [--t-end T] [--max-steps N]
-                          [--output-every T] [--checkpoint-every T] [--probe-every T]
-                          [--restart FILE|latest] [--fields a,b,...]
+                          [--output-every T] [--checkpoint-every T] [--keep-checkpoints N]
+                          [--probe-every T] [--restart FILE|latest] [--fields a,b,...]
 
 Exit status: 0 done; 2 bad input (nothing run or written); 3 the run failed; 4 stopped on
 SIGUSR1/SIGTERM after writing a checkpoint (continue with --restart latest).
 Every rank parses and validates the same arguments, so bad input stops all ranks at once;
-an unexpected error on one rank aborts the whole job (MPI_Abort) instead of leaving the
-others waiting in a collective.
+an unexpected error on one rank, or a file it cannot write, aborts the whole job
+(MPI_Abort, exit 3) instead of leaving the others waiting in a collective.
 """
 
 import argparse
 import json
 import logging
+import signal
 import sys
 import traceback
 from pathlib import Path
@@ -62,6 +63,8 @@ def _parser(cls=None):
     p.add_argument("--max-steps", type=int, help="stop after this global step")
     p.add_argument("--output-every", type=float, help="snapshot interval (s)")
     p.add_argument("--checkpoint-every", type=float, help="checkpoint interval (s)")
+    p.add_argument("--keep-checkpoints", type=int, metavar="N",
+                   help="keep the N newest checkpoints of the run (default 3; 0: keep all)")
     p.add_argument("--probe-every", type=float, help="probe sampling interval (s)")
     p.add_argument("--progress-every", type=float, help="wall seconds between progress lines")
     p.add_argument("--slab-axis", choices=("auto", "x", "y", "z"),
@@ -75,9 +78,9 @@ def _parser(cls=None):
     return p
 
 
-def parse(argv):
-    """(case instance, RunOptions, output dir) from the command line, or raise ConfigError.
-    Returns None for --list / --help (after printing)."""
+def parse(argv, comm):
+    """("run", (case instance, RunOptions, output dir, checkpoint or None)) from the command
+    line, or ("list" | "help", text); raises ConfigError on bad input."""
     argv = list(sys.argv[1:] if argv is None else argv)
     pre = _parser()
     pre_args, _ = pre.parse_known_args([a for a in argv if a not in ("-h", "--help")])
@@ -98,10 +101,10 @@ def parse(argv):
     if args.t_end is not None:
         overrides["t_end"] = repr(args.t_end)
     out = args.out or f"output/{cls.case_name}"
-    restart = None
+    restart, params = None, None
     if args.restart:
-        restart = _checkpoint_path(args.restart, out)
-        params = _restart_params(cls, restart, overrides)
+        restart, stored = _choose_checkpoint(comm, args.restart, out)
+        params = resolve(cls.Params, overrides, base=stored)
     else:
         params = resolve(cls.Params, overrides)
     fields = _pick(args.fields, "all")
@@ -112,6 +115,7 @@ def parse(argv):
             raise ConfigError(f"--fields: unknown field {bad[0]!r}; the fields are: "
                               + ", ".join(SNAPSHOT))
     given = {"max_steps": args.max_steps, "checkpoint_every": args.checkpoint_every,
+             "keep_checkpoints": args.keep_checkpoints,
              "progress_every": args.progress_every, "slab_axis": args.slab_axis,
              "balance_every": args.balance_every, "balance_threshold": args.balance_threshold,
              "balance_cost": args.balance_cost}
@@ -123,26 +127,44 @@ def parse(argv):
     return "run", (cls(params), run, out, restart)
 
 
-def _checkpoint_path(arg, out):
-    """The checkpoint to restart from: a file, or 'latest' in the run's directory."""
+def _choose_checkpoint(comm, arg, out):
+    """(checkpoint path, its case parameters) to restart from: a file, or 'latest', the
+    newest complete checkpoint of the run last started in `out` (its run id is in
+    out/config.json). One rank opens the files and tells the others, so that a start on P
+    ranks opens each checkpoint once, not P times."""
+    found = None
+    if comm.is_root:
+        found = _checkpoint_on_root(arg, out)
+    path, stored, error, skipped = comm.bcast(found)
+    if comm.is_root:
+        for bad, why in skipped:
+            log.warning("skipping checkpoint %s: %s", bad, why)
+    if error:
+        raise ConfigError(f"--restart {arg}: {error}")
+    return Path(path), stored
+
+
+def _checkpoint_on_root(arg, out):
     from .io.hdf5 import CheckpointError, check_checkpoint, latest_checkpoint
     try:
+        skipped = []
         if arg == "latest":
-            path, skipped = latest_checkpoint(Path(out) / "checkpoints")
-            for bad, why in skipped:
-                log.warning("skipping checkpoint %s: %s", bad, why)
-            return path
-        check_checkpoint(arg)
-        return Path(arg)
+            path, skipped = latest_checkpoint(Path(out) / "checkpoints", _run_id(out))
+        else:
+            path = Path(arg)
+        attrs = check_checkpoint(path)
+        stored = json.loads(attrs["parameters"])["case"]
+        return str(path), stored, None, [(str(p), why) for p, why in skipped]
     except CheckpointError as e:
-        raise ConfigError(f"--restart {arg}: {e}") from None
+        return None, None, str(e), []
 
 
-def _restart_params(cls, path, overrides):
-    """The checkpoint's case parameters, with the command line's --set values on top."""
-    from .io.hdf5 import load_attrs
-    stored = json.loads(load_attrs(path)["parameters"])["case"]
-    return resolve(cls.Params, overrides, base=stored)
+def _run_id(out):
+    """The id of the run last started in directory `out` (None if it has none)."""
+    try:
+        return json.loads((Path(out) / "config.json").read_text()).get("run_id")
+    except (OSError, ValueError):
+        return None
 
 
 def _pick(value, default):
@@ -152,8 +174,11 @@ def _pick(value, default):
 def main(argv=None):
     comm = Comm()
     logs.setup(comm.rank)
+    # past a file-size limit a write then fails with EFBIG, reported like a full disk,
+    # instead of the signal killing this rank alone
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     try:
-        what, payload = parse(argv)
+        what, payload = parse(argv, comm)
         if what in ("list", "help"):
             if comm.is_root:
                 sys.stdout.write(payload + "\n")
@@ -173,12 +198,16 @@ def main(argv=None):
     except SystemExit as e:  # argparse: usage errors are bad input
         return EXIT_BAD_INPUT if e.code else EXIT_OK
     except Exception as e:
+        from .io.errors import OutputError
         from .simulation import RunFailed
-        if isinstance(e, RunFailed):
+        if isinstance(e, RunFailed):  # raised on every rank at once
             if comm.is_root:
                 log.error("run failed: %s", e)
             return EXIT_FAILED
-        log.error("run failed on rank %d: %s\n%s", comm.rank, e, traceback.format_exc())
+        if isinstance(e, OutputError):  # this rank alone: the others wait in a collective
+            log.error("run failed on rank %d: %s", comm.rank, e)
+        else:
+            log.error("run failed on rank %d: %s\n%s", comm.rank, e, traceback.format_exc())
         if comm.size > 1:
             comm.abort(EXIT_FAILED)
         return EXIT_FAILED

@@ -136,6 +136,8 @@ class RunOptions:
     max_steps: int = param(0, "-", lo=0, help="stop after this global step (0: no limit)")
     output_every: float = param(0.0, "s", lo=0.0, help="snapshot interval (0: start and end only)")
     checkpoint_every: float = param(0.0, "s", lo=0.0, help="checkpoint interval (0: end only)")
+    keep_checkpoints: int = param(3, "-", lo=0, help="checkpoints of the run kept on disk, the "
+                                                     "newest (0: all)")
     probe_every: float = param(0.0, "s", lo=0.0, help="probe sampling interval (0: every step)")
     fields: str = param("all", help="snapshot datasets, comma separated (id and position always)")
     slab_axis: str = param("auto", choices=("auto", "x", "y", "z"),

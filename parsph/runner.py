@@ -2,22 +2,29 @@
 and the final summary.
 
 Output directory (DESIGN.md §5): CASE.xdmf, snapshots/CASE_NNNNN.h5,
-checkpoints/CASE_SSSSSSSS.h5, probes.csv, diagnostics.csv, config.json.
+checkpoints/CASE_SSSSSSSS.h5, probes.csv, diagnostics.csv, balance.csv, config.json, and
+xdmf/ (the views and connectivity that CASE.xdmf reads, parsph.io.xdmf).
+
+Crash consistency: a continued run first removes what the stopped run wrote after the
+checkpoint it continues from (table rows, snapshots and their views, its later
+checkpoints, temporaries), so that its outputs end as those of an uninterrupted run.
 
 SIGUSR1 or SIGTERM on any rank makes every rank finish the step it is in, write a snapshot
 and a checkpoint, and exit with EXIT_SIGNAL (the request travels in the per-step
 Allreduce, so all ranks stop after the same step).
 """
 
+import json
 import logging
 import math
+import re
 import signal
 import time
-import xml.etree.ElementTree as ET
+import uuid
 from pathlib import Path
 
 from .io import hdf5, xdmf
-from .io.tables import Table
+from .io.tables import Table, widen_faces
 from .probes import Sampler
 from .simulation import RunFailed
 
@@ -39,19 +46,17 @@ def next_on_grid(t, every):
     return (math.floor(t / every + 1e-9) + 1) * every
 
 
-def previous_snapshots(path, until):
-    """(time, file, count) of the snapshots an XDMF file lists up to time `until`."""
-    if not Path(path).exists():
-        return []
-    out = []
-    for grid in ET.parse(path).getroot().iter("Grid"):
-        if grid.get("GridType") != "Uniform":
-            continue
-        t = float(grid.find("Time").get("Value"))
-        if t <= until + 1e-12:
-            n = int(grid.find("Topology").get("NumberOfElements"))
-            out.append((t, grid.get("Name"), n))
-    return out
+def numbered(directory, name, digits):
+    """{number: path} of the files NAME_<number>.h5 in `directory` (number of >= digits
+    digits): the snapshots or checkpoints of case `name`, and not those of a case whose name
+    begins with it."""
+    pattern = re.compile(re.escape(name) + r"_(\d{%d,})\.h5$" % digits)
+    found = {}
+    for path in Path(directory).glob(f"{name}_*.h5"):
+        m = pattern.match(path.name)
+        if m:
+            found[int(m.group(1))] = path
+    return found
 
 
 class Runner:
@@ -61,7 +66,9 @@ class Runner:
         self.opts = sim.run_opts
         self.name = sim.case.name
         self.restart = restart
-        self.snapshots = []
+        self.snapshots = []  # (time, file relative to out, (fluid rows, wall rows))
+        self.next_snapshot = 0  # number of the next snapshot file
+        self.balance_written = 0  # entries of sim.balance_log already in balance.csv
         self.fields = None if self.opts.fields == "all" else set(self.opts.fields.split(","))
         self.sampler = Sampler(sim.case.probes(), sim.phys, sim.grid)
 
@@ -70,16 +77,84 @@ class Runner:
         if comm.is_root:
             for d in (self.out, self.out / "snapshots", self.out / "checkpoints"):
                 d.mkdir(parents=True, exist_ok=True)
-            (self.out / "config.json").write_text(self.sim.parameters_json() + "\n")
         comm.barrier()
+
+    def _write_config(self):
+        """config.json: the resolved parameters and the run's id (which checkpoints
+        `--restart latest` may take)."""
+        if self.sim.comm.is_root:
+            config = dict(json.loads(self.sim.parameters_json()), run_id=self.sim.run_id)
+            (self.out / "config.json").write_text(json.dumps(config, sort_keys=True) + "\n")
+
+    def _clean_fresh(self):
+        """A new run in an existing directory: the snapshots there belong to the run it
+        replaces (its tables are overwritten), so they go; checkpoints of earlier runs stay
+        on disk, and `--restart latest` passes them by (they have another run id)."""
+        for d in ("snapshots", "xdmf"):
+            for path in numbered(self.out / d, self.name, 5).values():
+                path.unlink()
+        for path in self._temporaries():
+            path.unlink()
+        others = len(numbered(self.out / "checkpoints", self.name, 8))
+        if others:
+            log.info("%d checkpoint(s) of an earlier run kept in %s (not taken by --restart "
+                     "latest)", others, self.out / "checkpoints")
+
+    def _temporaries(self):
+        """Files of writes that a crash interrupted (all are written to *.tmp and renamed)."""
+        return [p for d in (".", "snapshots", "checkpoints", "xdmf")
+                for p in (self.out / d).glob("*.tmp")] + list(self.out.glob(".*.tmp")) + \
+            list((self.out / "xdmf").glob(".*.tmp"))
+
+    def _clean_restart(self):
+        """Continue from a checkpoint at time t, step n: what the run wrote after it (it was
+        killed, or this is a restart from an older checkpoint) is dropped, as the continued
+        run writes it again: snapshots after t (and unreadable ones), checkpoints of this run
+        after step n, temporaries of interrupted writes. Returns the snapshots kept and the
+        next snapshot number."""
+        sim = self.sim
+        kept = []
+        after = 0  # the next snapshot number: after every snapshot kept on disk
+        views = numbered(self.out / "xdmf", self.name, 5)
+        for number, path in sorted(numbered(self.out / "snapshots", self.name, 5).items()):
+            try:
+                t, counts = hdf5.snapshot_summary(path)
+            except hdf5.LegacySnapshot as e:
+                log.warning("%s: left out of the XDMF", e)
+                after = number + 1
+                continue
+            except OSError as e:
+                log.warning("removing unreadable snapshot %s: %s", path, e)
+                t = math.inf
+            if t > sim.t + 1e-9 * max(1.0, abs(sim.t)):
+                path.unlink()
+                if number in views:
+                    views[number].unlink()
+                continue
+            kept.append((number, (t, str(path.relative_to(self.out)), counts)))
+            after = number + 1
+        for step, path in numbered(self.out / "checkpoints", self.name, 8).items():
+            if step > sim.step and path != Path(self.restart):
+                try:
+                    run_id = hdf5.load_attrs(path).get("run_id")
+                except OSError:
+                    run_id = sim.run_id  # damaged: one of ours as likely as not
+                if run_id == sim.run_id:
+                    log.warning("removing checkpoint %s: it is later than the one this run "
+                                "continues from", path)
+                    path.unlink()
+        for path in self._temporaries():
+            path.unlink()
+        return [entry for _, entry in kept], after
 
     def snapshot(self):
         sim = self.sim
         t0 = time.perf_counter()
         sim.refresh_pressure()
-        rel = f"snapshots/{self.name}_{len(self.snapshots):05d}.h5"
-        n = hdf5.write_snapshot(sim.comm, self.out / rel, sim.ps, sim.attrs(), self.fields)
-        self.snapshots.append((sim.t, rel, n))
+        rel = f"snapshots/{self.name}_{self.next_snapshot:05d}.h5"
+        counts = hdf5.write_snapshot(sim.comm, self.out / rel, sim.ps, sim.attrs(), self.fields)
+        self.next_snapshot += 1
+        self.snapshots.append((sim.t, rel, counts))
         if sim.comm.is_root:
             xdmf.write(self.out / f"{self.name}.xdmf", self.snapshots, self.fields)
         d = sim.diagnostics()
@@ -91,10 +166,16 @@ class Runner:
         self.last_snapshot_step = sim.step
 
     def checkpoint(self):
+        """A checkpoint of the present state; then the run's checkpoints beyond the newest
+        keep_checkpoints are removed (never the one just written)."""
         sim = self.sim
         t0 = time.perf_counter()
         path = self.out / "checkpoints" / f"{self.name}_{sim.step:08d}.h5"
         hdf5.write_checkpoint(sim.comm, path, sim.ps, sim.attrs())
+        if sim.comm.is_root and self.opts.keep_checkpoints > 0:
+            for old in hdf5.rotate_checkpoints(self.out / "checkpoints", sim.run_id,
+                                               self.opts.keep_checkpoints):
+                log.debug("removed checkpoint %s (keeping %d)", old, self.opts.keep_checkpoints)
         sim.timers["output"] += time.perf_counter() - t0
         return path
 
@@ -109,18 +190,29 @@ class Runner:
         o, s = self.opts, self.sim
         return s.t >= o.t_end - 1e-12 or bool(o.max_steps and s.step >= o.max_steps)
 
-    def _write_balance_log(self):
-        """balance.csv: every load-balance check (load before, slab faces after, in m)."""
+    def _balance_table(self, resumed):
+        """balance.csv: every load-balance check (step, time, load before, slab faces after,
+        in m), a row as it happens. A restart on another number of ranks widens the face
+        columns to the larger count (rows of fewer ranks leave the rest empty)."""
+        path = self.out / "balance.csv"
+        faces = self.sim.comm.size + 1
+        if resumed and self.sim.comm.is_root and path.exists():
+            with open(path) as f:
+                header = f.readline().strip().split(",")
+            faces = max(faces, sum(1 for c in header if c.startswith("face")))
+            widen_faces(path, faces)
+        cols = ["step", "time [s]", "imbalance [-]"] + [f"face{k} [m]" for k in range(faces)]
+        self.balance_faces = faces
+        return Table(path, cols, self.sim.comm.is_root, append=resumed,
+                     until=(0, self.sim.step) if resumed else None)
+
+    def _write_balance(self):
         sim = self.sim
-        if not sim.comm.is_root or not sim.balance_log:
-            return
         ax = sim.slab_axis
-        cols = ["step", "time [s]", "imbalance [-]"] + [f"face{k} [m]" for k in range(sim.comm.size + 1)]
-        table = Table(self.out / "balance.csv", cols, True, append=self.restart is not None)
-        for step, t, load, faces in sim.balance_log:
+        for step, t, load, faces in sim.balance_log[self.balance_written:]:
             metres = [float(sim.grid.origin[ax] + f * sim.grid.size[ax]) for f in faces]
-            table.row([step, t, load] + metres)
-        table.close()
+            self.balance.row([step, t, load] + metres + [""] * (self.balance_faces - len(faces)))
+        self.balance_written = len(sim.balance_log)
 
     def _on_signal(self, signum, frame):
         self.sim.stop_requested = True
@@ -132,9 +224,37 @@ class Runner:
         self._prepare_dirs()
         root = comm.is_root
         resumed = self.restart is not None
-        self.diag = Table(self.out / "diagnostics.csv", DIAGNOSTICS, root, append=resumed)
+        if resumed:
+            sim.restore(self.restart)
+            log.info("%s: restarted from %s at t = %.6g s, step %d, on %d rank(s)", self.name,
+                     self.restart, sim.t, sim.step, comm.size)
+        else:
+            sim.start()
+        if not sim.run_id:  # a new run (or a checkpoint older than run ids)
+            sim.run_id = comm.bcast(uuid.uuid4().hex if root else None)
+        kept = None
+        if root:
+            if resumed:
+                kept = self._clean_restart()
+            else:
+                self._clean_fresh()
+        self.snapshots, self.next_snapshot = comm.bcast(kept) if resumed else ([], 0)
+        self.last_snapshot_step = sim.step
+        self._write_config()
+        until = (0, sim.t) if resumed else None
+        self.diag = Table(self.out / "diagnostics.csv", DIAGNOSTICS, root, append=resumed,
+                          until=until)
         self.probes = Table(self.out / "probes.csv", ["time [s]"] + self.sampler.columns(), root,
-                            append=resumed)
+                            append=resumed, until=until)
+        self.balance = self._balance_table(resumed)
+        if resumed and root:
+            if self.snapshots:
+                xdmf.write(self.out / f"{self.name}.xdmf", self.snapshots, self.fields)
+            dropped = self.diag.dropped + self.probes.dropped + self.balance.dropped
+            if dropped:
+                log.info("dropped %d table row(s) written after t = %.6g s (written again now)",
+                         dropped, sim.t)
+        comm.barrier()
         self.wall0 = time.perf_counter()
         self.signal_name = None
         handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGUSR1, signal.SIGTERM)}
@@ -143,19 +263,11 @@ class Runner:
         finally:
             for s, h in handlers.items():
                 signal.signal(s, h)
-            self.diag.close()
-            self.probes.close()
+            for table in (self.diag, self.probes, self.balance):
+                table.close()
 
     def _loop(self, resumed):
         sim, o, comm = self.sim, self.opts, self.sim.comm
-        if resumed:
-            sim.restore(self.restart)
-            self.snapshots = previous_snapshots(self.out / f"{self.name}.xdmf", sim.t)
-            self.last_snapshot_step = sim.step
-            log.info("%s: restarted from %s at t = %.6g s, step %d, on %d rank(s)", self.name,
-                     self.restart, sim.t, sim.step, comm.size)
-        else:
-            sim.start()
         sim.timers = dict.fromkeys(sim.timers, 0.0)  # time the loop, not the JIT warm-up
         log.info("%s: %d particles on %d rank(s), dim %d, h = %.4g m, dt = %.3g s, "
                  "slabs along %s at cells %s", self.name, sim.n_global, comm.size, sim.phys.dim,
@@ -171,6 +283,8 @@ class Runner:
         last_report = loop0 = time.perf_counter()
         while not self.done() and not sim.stop_agreed:
             sim.advance()
+            if len(sim.balance_log) > self.balance_written:
+                self._write_balance()
             if sim.t >= next_probe - 1e-12:
                 self.probe()
                 next_probe = next_on_grid(sim.t, o.probe_every) if o.probe_every > 0 else sim.t
@@ -193,7 +307,6 @@ class Runner:
         if self.last_snapshot_step != sim.step:
             self.snapshot()
         ckpt = self.checkpoint()
-        self._write_balance_log()
         steps = sim.step - step0
         rate = sim.n_global * steps / wall_loop if wall_loop > 0 else 0.0
         stopped = sim.stop_agreed and not self.done()

@@ -95,6 +95,7 @@ class Simulation:
         self.stop_requested = False  # set by a signal handler on this rank
         self.stop_agreed = False  # some rank asked to stop: all stop after this step
         self.balance_log = []  # (step, time, max/mean load before, faces after) per check
+        self.run_id = None  # set by the runner at a start, read from the checkpoint at a restart
 
     # -- set-up --------------------------------------------------------------------------------
 
@@ -184,6 +185,7 @@ class Simulation:
         owned = Particles(len(cols["id"]), **cols)
         self.t, self.step, self.dt = float(attrs["time"]), int(attrs["step"]), float(attrs["dt"])
         self.umax, self.nutmax = float(attrs["umax"]), float(attrs["nutmax"])
+        self.run_id = attrs.get("run_id") or None
         self.n_global = int(attrs["particles"])
         owned = self.rebalance(owned)
         self._assemble(owned)
@@ -312,7 +314,8 @@ class Simulation:
     def attrs(self):
         return {"time": self.t, "step": self.step, "dt": self.dt, "dim": self.phys.dim,
                 "case": self.case.name, "parameters": self.parameters_json(),
-                "version": __version__, "umax": self.umax, "nutmax": self.nutmax}
+                "version": __version__, "umax": self.umax, "nutmax": self.nutmax,
+                "run_id": self.run_id or ""}
 
     def parameters_json(self):
         return json.dumps({"case": dataclasses.asdict(self.case.p),

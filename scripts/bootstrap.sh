@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Bootstrap parsph on a Debian machine: system MPI/HDF5, a .venv in the repository root,
-# h5py built from source against parallel HDF5, and parsph itself (editable, with the test
-# and plot extras). Every step is skipped when its result is already there, so a second call
-# takes about a second.
+# h5py built from source against parallel HDF5, parsph itself (editable, with the test
+# and plot extras), and Debian's ParaView (optional: reader tests and the demo's 3-D view).
+# Every step is skipped when its result is already there, so a second call takes about a
+# second.
 #
 # Usage: scripts/bootstrap.sh            (from anywhere; acts on the repository it lives in)
 set -euo pipefail
@@ -54,6 +55,27 @@ stamp="$venv/.parsph-installed"
 want=$(sha256sum "$root/pyproject.toml" | cut -d' ' -f1)
 if [[ ! -f "$stamp" || $(cat "$stamp") != "$want" ]] || ! "$py" -c 'import parsph' 2>/dev/null; then
     say "installing parsph (editable, with test and plot extras)"
-    "$py" -m pip install -q -e "$root[test,plots]"
+    "$py" -m pip install -q -e "${root}[test,plots]"
     echo "$want" >"$stamp"
+fi
+
+# 5. ParaView 5.11 (Debian's: its Xdmf3 and XDMF readers test the XDMF sidecar, pvbatch draws
+#    the demo's 3-D view) and Xvfb for pvbatch to draw on without a display; without
+#    recommends: about 190 packages, 1.1 GB, a minute and a half. Optional: the tests that
+#    need it skip and `make demo` leaves the view out when it is missing.
+viewer=(paraview python3-paraview xvfb)
+missing=()
+for d in "${viewer[@]}"; do
+    dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" || missing+=("$d")
+done
+if ((${#missing[@]})); then
+    if [[ $(id -u) -eq 0 ]]; then
+        say "installing ParaView for the XDMF reader tests and the 3-D view: ${missing[*]}"
+        export DEBIAN_FRONTEND=noninteractive
+        { apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+            >/dev/null; } || say "could not install ${missing[*]}: going on without them"
+    else
+        say "optional Debian packages missing (XDMF reader tests skip, no 3-D view): ${missing[*]}"
+        say "run: sudo apt-get install -y --no-install-recommends ${missing[*]}"
+    fi
 fi

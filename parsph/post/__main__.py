@@ -2,21 +2,26 @@
 
     python -m parsph.post balance DIR      slab faces and load over time -> DIR/balance.png
     python -m parsph.post dam_break DIR    SPHERIC Test 2 against the experiment -> DIR/*.png
+    python -m parsph.post view DIR         3-D view (ParaView) at --time -> DIR/view_<time>s.png
 """
 
 import argparse
 import json
 import sys
 
-from . import balance, dam_break
+from . import balance, dam_break, view
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m parsph.post", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=("balance", "dam_break"))
+    ap.add_argument("what", choices=("balance", "dam_break", "view"))
     ap.add_argument("dir")
-    ap.add_argument("--png", help="balance: output file (default DIR/balance.png)")
+    ap.add_argument("--png", help="balance, view: output file (default DIR/balance.png, "
+                    "DIR/view_<time>s.png)")
+    ap.add_argument("--time", type=float, default=0.6,
+                    help="view: draw the snapshot nearest this time (s; default 0.6)")
+    ap.add_argument("--size", default="1600x900", help="view: image size WxH in pixels")
     ap.add_argument("--data", default=str(dam_break.DATA), help="dam_break: measured series")
     ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
                     help="dam_break: another run to draw in the same figures")
@@ -25,6 +30,15 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.what == "balance":
         sys.stdout.write(f"wrote {balance.figure(args.dir, args.png)}\n")
+        return 0
+    if args.what == "view":
+        width, height = (int(v) for v in args.size.lower().split("x"))
+        try:
+            png, t = view.render(args.dir, args.time, args.png, (width, height))
+        except view.ViewUnavailable as e:
+            sys.stderr.write(f"python -m parsph.post view: {e}\n")
+            return 3
+        sys.stdout.write(f"wrote {png} (t = {t:.6g} s)\n")
         return 0
     runs = dict(item.split("=", 1) for item in args.compare)
     result = dam_break.figures(args.dir, args.data, runs or None, t_max=args.t_max,

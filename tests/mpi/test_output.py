@@ -47,20 +47,48 @@ def test_snapshot_holds_exactly_the_particles_of_the_ranks(mpi_tmp_path):
 
 @pytest.mark.mpi(min_size=2)
 def test_xdmf_names_every_snapshot_with_matching_dimensions(mpi_tmp_path):
+    """Per snapshot a spatial collection of Uniform grids; every HDF DataItem has the shape of
+    its dataset; a HyperSlab stays inside its dataset; a grid's virtual datasets map exactly
+    its kind's rows of the snapshot."""
     comm = MPI.COMM_WORLD
-    out = mpi_tmp_path / "tg"
-    res = api.run("taylor_green", out, max_steps=20, output_every=0.002, comm=Comm(comm), nx=20)
+    out = mpi_tmp_path / "db"
+    res = api.run("dam_break", out, max_steps=8, output_every=0.001, comm=Comm(comm), dx=0.08)
     comm.barrier()
-    root = ET.parse(out / "taylor_green.xdmf").getroot()
-    grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
+    root = ET.parse(out / "dam_break.xdmf").getroot()
+    steps = root.find("Domain/Grid").findall("Grid")
     files = sorted(p.name for p in (out / "snapshots").glob("*.h5"))
-    assert [g.get("Name").split("/")[-1] for g in grids] == files
+    assert [g.get("Name").split("/")[-1] for g in steps] == files
     assert len(files) == len(res["snapshots"]) >= 3
-    times = [float(g.find("Time").get("Value")) for g in grids]
+    times = [float(g.find("Time").get("Value")) for g in steps]
     assert times == sorted(times)
-    for g in grids:
-        for item in g.iter("DataItem"):
-            fname, dset = item.text.split(":")
-            with h5py.File(out / fname) as f:
+    for step in steps:
+        assert step.get("CollectionType") == "Spatial"
+        with h5py.File(out / step.get("Name")) as f:
+            n = f["particles/id"].shape[0]
+            n_fluid = int(f.attrs["fluid_particles"])
+            assert (f["particles/kind"][:n_fluid] == 0).all()
+            assert (f["particles/kind"][n_fluid:] == 1).all()
+        rows = {"fluid": (0, n_fluid), "boundary": (n_fluid, n)}
+        grids = step.findall("Grid")
+        assert [g.get("Name") for g in grids] == [k for k, (a, b) in rows.items() if b > a]
+        for g in grids:
+            lo, hi = rows[g.get("Name")]
+            assert int(g.find("Topology").get("NumberOfElements")) == hi - lo
+            for item in g.iter("DataItem"):
                 dims = tuple(int(d) for d in item.get("Dimensions").split())
-                assert f[dset].shape == dims, (fname, dset)
+                if item.get("ItemType") == "HyperSlab":
+                    start, stride, count = (int(v) for v in item[0].text.split())
+                    assert (stride, count) == (1, dims[0]) and start + count <= int(item[1].get(
+                        "Dimensions")), item[1].text
+                if item.get("Format") != "HDF":
+                    continue
+                fname, dset = item.text.split(":")
+                with h5py.File(out / fname) as f:
+                    assert f[dset].shape == dims, (fname, dset)
+                    if f[dset].is_virtual:
+                        (src,) = f[dset].virtual_sources()
+                        first, last = src.src_space.get_select_bounds()
+                        source = ((out / fname).parent / src.file_name).resolve()
+                        assert source == (out / step.get("Name")).resolve()
+                        assert src.dset_name == "/particles/" + dset.split("/")[-1]
+                        assert (first[0], last[0] + 1) == (lo, hi), (fname, dset)
