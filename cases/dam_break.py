@@ -57,6 +57,8 @@ class Params:
                            " about one spacing off the floor)")
     les: bool = param(True, help="Smagorinsky model on/off")
     wall_law: bool = param(True, help="log-law wall function for the wall shear (else no-slip)")
+    wall_normal_viscosity: bool = param(True, help="with wall_law: keep the wall-normal part of"
+                                                    " the fluid-wall viscous force")
     cs: float = param(0.12, lo=0.0, hi=1.0, help="Smagorinsky constant")
     delta: float = param(0.1, lo=0.0, hi=1.0, help="density diffusion coefficient")
     c0: float = param(40.0, "m/s", lo=1.0, help="speed of sound (>= 10 sqrt(2 g 0.55))")
@@ -75,7 +77,7 @@ class DamBreak(Case):
         p = self.p
         return Physics(dim=3, dx=p.dx, h_over_dx=1.3, c0=p.c0, nu=1e-6, gz=-G, wall=p.wall,
                        les=p.les, cs=p.cs, delta=p.delta, ddt="fourtakas",
-                       wall_law=p.wall_law)
+                       wall_law=p.wall_law, wall_normal_viscosity=p.wall_normal_viscosity)
 
     def domain(self):
         m = (self.layers() + 1) * self.p.dx

@@ -36,6 +36,7 @@ from .physics.continuity import DDT
 from .physics.eos import pressure_pass
 from .physics.forces import force_pass
 from .physics.turbulence import eddy_viscosity_pass
+from .physics.wall_function import mode as wall_mode
 from .physics.walls import generalised_wall_pass
 
 log = logging.getLogger(__name__)
@@ -232,7 +233,8 @@ class Simulation:
         force_pass(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, cl.cell,
                    cl.ranges, ph.dim, ph.h, self.kern, self.sig, ph.nu, DDT[ph.ddt], ph.delta,
                    ph.c0, ph.rho0, self.b, ph.gamma, ph.gx, ph.gy, ph.gz, self.adami,
-                   ph.wall_law, ph.dx, ph.shifting, self.umax, ph.renormalise, acc, drho, ps.shift)
+                   wall_mode(ph.wall_law, ph.wall_normal_viscosity), ph.dx, ph.shifting, self.umax,
+                   ph.renormalise, acc, drho, ps.shift)
         self.timers["forces"] += time.perf_counter() - t0
         self.evaluations += 1
         return acc, drho

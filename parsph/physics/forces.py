@@ -6,8 +6,10 @@ Fluid rows get drho/dt, du/dt (including gravity) and the shifting displacement 
 shift_u the global max |u| of the last step: Skillen's |u_a| alone vanishes at stagnation
 points, which is where particles cluster. Dynamic-boundary wall rows get drho/dt from the
 continuity equation only; generalised-boundary walls get nothing (their density comes from
-the wall pass). Density diffusion acts between fluid particles only. With `wall_law` the
-fluid-wall viscous term gives way to the log-law wall stress (wall_function.py).
+the wall pass). Density diffusion acts between fluid particles only. With `wall_law` (a
+mode of wall_function.py) the tangential stress of the walls is the log law's; the
+fluid-wall viscous force is dropped (WALL_LAW_TANGENTIAL) or only its component along the
+wall normal is kept (WALL_LAW_NORMAL_VISCOSITY).
 """
 
 import math
@@ -21,7 +23,7 @@ from .continuity import DDT_NONE, diffusion_term, divergence_term
 from .correction import correction_matrix
 from .momentum import pressure_factor, viscous_factor
 from .shifting import surface_threshold
-from .wall_function import wall_shear
+from .wall_function import WALL_LAW_NORMAL_VISCOSITY, normal_part, wall_shear
 from .walls import seen_velocity
 
 
@@ -71,6 +73,7 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
         gc0 = gc1 = gc2 = 0.0
         gp0 = gp1 = gp2 = 0.0
         r_wall = 1e30
+        wv0 = wv1 = wv2 = 0.0
         divr = 0.0
         l00 = l11 = l22 = 1.0
         l01 = l02 = l12 = 0.0
@@ -105,6 +108,17 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
                     gp1 += vb * dw_r * ry
                     gp2 += vb * dw_r * rz
                     r_wall = min(r_wall, r)
+                    if wall_law == WALL_LAW_NORMAL_VISCOSITY:
+                        # the viscous force of the wall, of which only its wall-normal part
+                        # is kept (after the loop, once the normal is known)
+                        ubx, uby, ubz = seen_velocity(v, vw, j, adami)
+                        udotr = ((v[a, 0] - ubx) * rx + (v[a, 1] - uby) * ry
+                                 + (v[a, 2] - ubz) * rz)
+                        fv = viscous_factor(mb, visc_coeff, nu_a, nu0 + nu_t[j], rho_a, rho_b,
+                                            udotr, r2, eta2, dw_r)
+                        wv0 += fv * rx
+                        wv1 += fv * ry
+                        wv2 += fv * rz
                 else:
                     ubx, uby, ubz = seen_velocity(v, vw, j, adami and wall_b)
                     ux = v[a, 0] - ubx
@@ -123,9 +137,10 @@ def force_pass(x, v, vw, rho, p, mass, nu_t, kind, owned, cell, ranges,
         if wall_law and r_wall < 1e30:
             fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2, r_wall, 0.5 * dx,
                                     nu0)
-            ax += fx
-            ay += fy
-            az += fz
+            nx, ny, nz = normal_part(wv0, wv1, wv2, gp0, gp1, gp2)
+            ax += fx + nx
+            ay += fy + ny
+            az += fz + nz
         acc[a, 0] = ax
         acc[a, 1] = ay
         acc[a, 2] = az

@@ -31,6 +31,8 @@ class Physics:
     wall: str = param("dynamic", choices=("dynamic", "adami"), help="boundary treatment")
     wall_law: bool = param(False, help="log-law wall function for the wall shear stress"
                                        " (wall_function.py) instead of no-slip viscosity")
+    wall_normal_viscosity: bool = param(True, help="with wall_law: keep the wall-normal part"
+                                                    " of the fluid-wall viscous force")
     cfl: float = param(0.2, "-", lo=0.0, hi=1.0, lo_open=True, help="time-step safety factor")
     renormalise: bool = param(False, help="Bonet-Lok corrected velocity divergence in continuity")
     shifting: float = param(0.0, "-", lo=0.0, hi=10.0,

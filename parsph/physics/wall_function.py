@@ -20,8 +20,10 @@ How it enters the force pass (forces.py), for a fluid particle a with wall neigh
 - du_a/dt gets -(u_tau^2 |grad psi_a| / PSI_DEPTH) u_t / U: across the fluid next to a
   flat wall, sum over the layers of |grad psi| dx equals PSI_DEPTH, so the force per unit
   wall area sums to rho u_tau^2 (measured in tests/unit/test_wall_function.py);
-- the fluid-wall viscous term is dropped and walls do not enter the strain rate of the
-  Smagorinsky model (turbulence.py): the wall stress is the log law's alone.
+- the fluid-wall viscous term is dropped (WALL_LAW_TANGENTIAL), or only its component along
+  the wall normal is kept (WALL_LAW_NORMAL_VISCOSITY: the viscous resistance to motion
+  towards and away from the wall stays, the tangential stress is the log law's), and walls
+  do not enter the strain rate of the Smagorinsky model (turbulence.py).
 
 This samples U at the fluid particle itself rather than at a fixed distance Delta + delta;
 the distance enters only through the logarithm.
@@ -30,6 +32,11 @@ the distance enters only through the logarithm.
 import math
 
 import numba as nb
+
+# modes of the wall function in the force pass (Physics.wall_law, wall_normal_viscosity)
+WALL_LAW_OFF = 0  # no-slip viscous walls
+WALL_LAW_TANGENTIAL = 1  # log-law stress, no fluid-wall viscous force
+WALL_LAW_NORMAL_VISCOSITY = 2  # log-law stress, and the wall-normal part of the viscous force
 
 KAPPA = 0.41
 C_LOG = 5.2
@@ -84,3 +91,22 @@ def wall_shear(vx, vy, vz, gx, gy, gz, r_min, half_dx, nu):
     ut = friction_velocity(speed, y, nu)
     f = -ut * ut * g / PSI_DEPTH / speed
     return f * tx, f * ty, f * tz
+
+
+@nb.njit(cache=True, inline="always")
+def normal_part(fx, fy, fz, gx, gy, gz):
+    """The component of the force (fx, fy, fz) along the wall normal, the direction of
+    grad psi = (gx, gy, gz): what the viscous force of the walls keeps when the log law gives
+    the tangential stress."""
+    g2 = gx * gx + gy * gy + gz * gz
+    if g2 == 0.0:
+        return 0.0, 0.0, 0.0
+    f = (fx * gx + fy * gy + fz * gz) / g2
+    return f * gx, f * gy, f * gz
+
+
+def mode(wall_law, normal_viscosity):
+    """The force pass's wall-function mode for the Physics flags."""
+    if not wall_law:
+        return WALL_LAW_OFF
+    return WALL_LAW_NORMAL_VISCOSITY if normal_viscosity else WALL_LAW_TANGENTIAL
