@@ -8,7 +8,7 @@ export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
 export OMPI_MCA_btl_vader_single_copy_mechanism := none
 export NUMBA_NUM_THREADS ?= 1
 
-.PHONY: bootstrap demo test test-serial test-mpi bench clean
+.PHONY: bootstrap demo test test-serial test-mpi test-slurm bench clean
 
 bootstrap:
 	@bash scripts/bootstrap.sh
@@ -31,6 +31,10 @@ test-mpi: bootstrap
 	$(MPIRUN) -n 4 scripts/rank0-output.sh $(PY) -m pytest -q --color=no -p no:cacheprovider --with-mpi tests/mpi
 
 test: test-serial test-mpi
+
+# jobs/slurm.sh under a single-node Slurm (part of test-serial; about 3 minutes)
+test-slurm: bootstrap
+	$(PY) -m pytest -q --color=no -p no:cacheprovider tests/jobs/test_slurm.py
 
 bench: bootstrap
 	$(PY) -m parsph.bench --particles 100000 --steps 20

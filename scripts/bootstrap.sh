@@ -79,3 +79,24 @@ if ((${#missing[@]})); then
         say "run: sudo apt-get install -y --no-install-recommends ${missing[*]}"
     fi
 fi
+
+# 6. Slurm 22.05 and munge (Debian's: tests/jobs/test_slurm.py runs jobs/slurm.sh under a
+#    single-node Slurm that it starts and stops itself) and shellcheck (the job scripts are
+#    checked with it); without recommends: 7 packages on this image, 31 MB, well under a minute.
+#    Optional: the tests that need them skip when they are missing.
+cluster=(slurmctld slurmd slurm-client munge shellcheck)
+missing=()
+for d in "${cluster[@]}"; do
+    dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" || missing+=("$d")
+done
+if ((${#missing[@]})); then
+    if [[ $(id -u) -eq 0 ]]; then
+        say "installing Slurm and shellcheck for the job-script tests: ${missing[*]}"
+        export DEBIAN_FRONTEND=noninteractive
+        { apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+            >/dev/null; } || say "could not install ${missing[*]}: going on without them"
+    else
+        say "optional Debian packages missing (the Slurm and shellcheck tests skip): ${missing[*]}"
+        say "run: sudo apt-get install -y --no-install-recommends ${missing[*]}"
+    fi
+fi
