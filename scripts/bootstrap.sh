@@ -15,11 +15,35 @@ debs=(openmpi-bin libopenmpi-dev libhdf5-openmpi-dev pkg-config)
 
 say() { printf 'bootstrap: %s\n' "$*" >&2; }
 
+# missing_debs PKG...: the packages among PKG that are not installed, into the array `missing`
+missing_debs() {
+    missing=()
+    local d
+    for d in "$@"; do
+        dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" || missing+=("$d")
+    done
+}
+
+# optional_debs "WHAT THEY ARE FOR" "WHAT SKIPS WITHOUT THEM" PKG...: install them (as root,
+# without recommends) or say how; a failure is reported and the bootstrap goes on.
+optional_debs() {
+    local why=$1 without=$2
+    shift 2
+    missing_debs "$@"
+    ((${#missing[@]})) || return 0
+    if [[ $(id -u) -eq 0 ]]; then
+        say "installing $why: ${missing[*]}"
+        export DEBIAN_FRONTEND=noninteractive
+        { apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+            >/dev/null; } || say "could not install ${missing[*]}: going on without them"
+    else
+        say "optional Debian packages missing ($without): ${missing[*]}"
+        say "run: sudo apt-get install -y --no-install-recommends ${missing[*]}"
+    fi
+}
+
 # 1. Debian packages.
-missing=()
-for d in "${debs[@]}"; do
-    dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" || missing+=("$d")
-done
+missing_debs "${debs[@]}"
 if ((${#missing[@]})); then
     if [[ $(id -u) -eq 0 ]]; then
         say "installing Debian packages: ${missing[*]}"
@@ -63,40 +87,12 @@ fi
 #    the demo's 3-D view) and Xvfb for pvbatch to draw on without a display; without
 #    recommends: about 190 packages, 1.1 GB, a minute and a half. Optional: the tests that
 #    need it skip and `make demo` leaves the view out when it is missing.
-viewer=(paraview python3-paraview xvfb)
-missing=()
-for d in "${viewer[@]}"; do
-    dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" || missing+=("$d")
-done
-if ((${#missing[@]})); then
-    if [[ $(id -u) -eq 0 ]]; then
-        say "installing ParaView for the XDMF reader tests and the 3-D view: ${missing[*]}"
-        export DEBIAN_FRONTEND=noninteractive
-        { apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}" \
-            >/dev/null; } || say "could not install ${missing[*]}: going on without them"
-    else
-        say "optional Debian packages missing (XDMF reader tests skip, no 3-D view): ${missing[*]}"
-        say "run: sudo apt-get install -y --no-install-recommends ${missing[*]}"
-    fi
-fi
+optional_debs "ParaView for the XDMF reader tests and the 3-D view" \
+    "XDMF reader tests skip, no 3-D view" paraview python3-paraview xvfb
 
 # 6. Slurm 22.05 and munge (Debian's: tests/jobs/test_slurm.py runs jobs/slurm.sh under a
 #    single-node Slurm that it starts and stops itself) and shellcheck (the job scripts are
 #    checked with it); without recommends: 7 packages on this image, 31 MB, well under a minute.
 #    Optional: the tests that need them skip when they are missing.
-cluster=(slurmctld slurmd slurm-client munge shellcheck)
-missing=()
-for d in "${cluster[@]}"; do
-    dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" || missing+=("$d")
-done
-if ((${#missing[@]})); then
-    if [[ $(id -u) -eq 0 ]]; then
-        say "installing Slurm and shellcheck for the job-script tests: ${missing[*]}"
-        export DEBIAN_FRONTEND=noninteractive
-        { apt-get update -qq && apt-get install -y -qq --no-install-recommends "${missing[@]}" \
-            >/dev/null; } || say "could not install ${missing[*]}: going on without them"
-    else
-        say "optional Debian packages missing (the Slurm and shellcheck tests skip): ${missing[*]}"
-        say "run: sudo apt-get install -y --no-install-recommends ${missing[*]}"
-    fi
-fi
+optional_debs "Slurm and shellcheck for the job-script tests" \
+    "the Slurm and shellcheck tests skip" slurmctld slurmd slurm-client munge shellcheck
