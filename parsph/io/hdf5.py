@@ -5,7 +5,8 @@ by an exclusive scan of the row counts; no rank sees another's particles. Datase
 /particles: id (int64), kind (uint8: 0 fluid, 1 wall), position and velocity (N x 3),
 density, pressure, mass, nu_t (N). Root attributes: time, step, dt, dim, case, parameters
 (JSON), version. A snapshot holds the fluid rows first, then the wall rows (root attribute
-fluid_particles: the fluid count), so that each kind is one hyperslab for the XDMF sidecar.
+fluid_particles: the fluid count), so that each kind is one block of rows for the XDMF
+sidecar's views (parsph.io.xdmf).
 A checkpoint adds /state (acceleration, drho_dt, shift: what the integrator needs to
 continue bit for bit) and is written to a temporary name, then renamed.
 """
@@ -77,7 +78,7 @@ def _row_bytes(ps, mapping):
 
 def write_snapshot(comm, path, ps, attrs, fields=None):
     """Owned rows of `ps` into snapshot `path`, collectively, fluid rows first, then wall rows
-    (so that each kind is one contiguous block, which the XDMF sidecar reads by hyperslab);
+    (so that each kind is one contiguous block, which the XDMF sidecar's views map);
     the root attribute `fluid_particles` holds the global fluid count. Returns the global
     counts (fluid, wall). `fields`: dataset names to write (id and position always), None for
     all."""
@@ -107,14 +108,14 @@ def write_checkpoint(comm, path, ps, attrs):
         with _reporting(path):
             with h5py.File(tmp, "r+") as f:
                 f.attrs["complete"] = 1
-            _fsync(tmp)
+            fsync(tmp)
             os.replace(tmp, path)
-            _fsync(path.parent)
+            fsync(path.parent)
     comm.barrier()
     return total
 
 
-def _fsync(path):
+def fsync(path):
     """Flush a file's (or a directory's: a rename) data and metadata to the disk."""
     fd = os.open(path, os.O_RDONLY)
     try:

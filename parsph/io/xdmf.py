@@ -52,7 +52,7 @@ import numpy as np
 
 from ..particles import COLUMNS
 from .errors import OutputError, reason
-from .hdf5 import SNAPSHOT
+from .hdf5 import SNAPSHOT, fsync
 
 BLOCKS = ("fluid", "boundary")  # grid names, in the row order of a snapshot
 AUX = "xdmf"  # directory, next to the XDMF file, of vertices.h5 and the view files
@@ -114,11 +114,7 @@ def _replace(path, write):
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")  # opened as usual: umask applies
     try:
         write(tmp)
-        fd = os.open(tmp, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
+        fsync(tmp)
         os.replace(tmp, path)
     except BaseException as e:
         tmp.unlink(missing_ok=True)
