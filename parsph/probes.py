@@ -1,4 +1,5 @@
-"""Probes a case declares; sampled on every rank, reduced across ranks, written by rank 0.
+"""Probes a case declares; sampled on every rank, reduced across ranks (the same bits on any
+number of ranks), written by rank 0.
 
 - Front(axis): the largest coordinate of any fluid particle along `axis` (m; or divided by
   `scale`); a surge front.
@@ -156,14 +157,18 @@ class Sampler:
     def columns(self):
         return [c for p in self.probes for c in p.columns()]
 
-    def sample(self, comm, ps, cells, t):
-        """One row of values (the columns of every probe, in order)."""
+    def sample(self, comm, ps, cells, t, axis):
+        """One row of values (the columns of every probe, in order); `axis` is the slab
+        axis (parsph.physics.interpolation: the same bits on any number of ranks)."""
         sums = np.zeros((len(self.points), 6))
         if len(self.points):
+            columns = np.empty((len(self.points), 3, 6))
             point_sums(self.points, ps.x, ps.v, ps.rho, ps.p, ps.mass, ps.kind, ps.owned,
                        cells.start, cells.lo, cells.dims, self.grid.origin, self.grid.size,
-                       self.phys.dim, self.phys.h, self.kern, self.sig, sums)
-            sums = comm.sum(sums.ravel()).reshape(sums.shape)
+                       self.phys.dim, self.phys.h, self.kern, self.sig, axis, columns)
+            columns = comm.sum(columns.ravel()).reshape(columns.shape)
+            # the columns in order, the same bits on any number of ranks
+            sums = columns[:, 0] + columns[:, 1] + columns[:, 2]
         fronts = [p for p in self.probes if isinstance(p, Front)]
         fluid = ps.owned & (ps.kind == FLUID)
         local = [ps.x[fluid, p.axis].max() if fluid.any() else -np.inf for p in fronts]

@@ -190,7 +190,7 @@ class Runner:
         """One statistics sample (collective): a bulk.csv row; profile sums after the start."""
         sim = self.sim
         sim.refresh_pressure()
-        self.bulk.row(self.averager.sample(sim.comm, sim.ps, sim.t))
+        self.bulk.row(self.averager.sample(sim.column_sums, sim.ps, sim.t))
 
     def write_statistics(self):
         sim = self.sim
@@ -205,7 +205,8 @@ class Runner:
         if not self.sampler.probes:
             return
         sim.refresh_pressure()
-        self.probes.row([sim.t] + self.sampler.sample(sim.comm, sim.ps, sim.cells, sim.t))
+        self.probes.row([sim.t] + self.sampler.sample(sim.comm, sim.ps, sim.cells, sim.t,
+                                                      sim.slab_axis))
 
     def done(self):
         o, s = self.opts, self.sim
@@ -313,7 +314,7 @@ class Runner:
                  sim.phys.h, sim.dt, "xyz"[sim.slabs.axis], sim.slabs.faces.tolist())
         if not resumed:
             if self.averager is not None:
-                self.averager.evaluated(comm, sim.ps, sim.wall_acc, 0.0)
+                self.averager.evaluated(sim.column_sums, sim.ps, sim.wall_acc, 0.0)
                 self.average()
             self.snapshot()
             self.probe()
@@ -329,7 +330,7 @@ class Runner:
             dt = sim.dt
             sim.advance()
             if self.averager is not None:
-                self.averager.evaluated(comm, sim.ps, sim.wall_acc, dt)
+                self.averager.evaluated(sim.column_sums, sim.ps, sim.wall_acc, dt)
             if len(sim.balance_log) > self.balance_written:
                 self._write_balance()
             if sim.t >= next_stat - 1e-12:

@@ -404,13 +404,28 @@ class Simulation:
         pressure_pass(ps.rho, ps.kind, ps.p, ph.rho0, self.b, ph.gamma, ph.p_background,
                       not self.adami)
 
+    def column_sums(self, rows, values, groups=None, ngroups=1):
+        """Global sums over the owned rows selected by the mask `rows` of `values` (one
+        row or (one, k) per selected row), per group if `groups` (0 .. ngroups - 1) is given:
+        the same bits on any number of ranks (Slabs.column_sums). Returns (ngroups, k)."""
+        cl, axis = self.cells, self.slab_axis
+        cell = cl.cell[rows]
+        if axis == 0:
+            local = cell % cl.dims[0]
+        elif axis == 1:
+            local = (cell // cl.dims[0]) % cl.dims[1]
+        else:
+            local = cell // (cl.dims[0] * cl.dims[1])
+        return self.slabs.column_sums(self.comm, local + cl.lo[axis], values, groups, ngroups)
+
     def diagnostics(self):
-        """Global (particles, mass, kinetic energy, max|u|, max nu_t, imbalance)."""
+        """Global (particles, mass, kinetic energy, max|u|, max nu_t, imbalance); the sums
+        have the same bits on any number of ranks."""
         ps = self.ps
         o = ps.owned
-        fluid = o & (ps.kind == FLUID)
-        ke = 0.5 * float(np.sum(ps.mass[fluid] * np.sum(ps.v[fluid] ** 2, axis=1)))
-        n, mass, ke = self.comm.sum([float(np.count_nonzero(o)), float(np.sum(ps.mass[o])), ke])
+        fluid = (ps.kind[o] == FLUID).astype(np.float64)
+        ke = 0.5 * fluid * ps.mass[o] * np.sum(ps.v[o] ** 2, axis=1)
+        n, mass, ke = self.column_sums(o, np.column_stack([np.ones(len(ke)), ps.mass[o], ke]))[0]
         return {"particles": int(n), "mass": mass, "kinetic_energy": ke, "max_u": self.umax,
                 "max_nu_t": self.nutmax, "imbalance": imbalance(self.comm, int(np.count_nonzero(o)))}
 

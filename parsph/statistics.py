@@ -7,7 +7,8 @@ volume-weighted (V = m / rho), per bin
 
     V, V u, V v, V w, V u u, V v v, V w w, V u w, V nu_T, V p
 
-and one Allreduce adds the ranks' sums; the run adds the samples from `start` on. The mean
+and one Allreduce adds the ranks' sums, column by column of the slab axis so that they have
+the same bits on any number of ranks (Slabs.column_sums); the run adds the samples from `start` on. The mean
 of q in a bin is sum V q / sum V, the Reynolds stresses <u'u'> = <uu> - <u><u> (time and
 plane averages). Every sample also gives the flow's bulk figures (bulk velocity, kinetic
 energy, the resolved energy of the fluctuations about the plane means, 0.5 rho0 sum over
@@ -18,9 +19,9 @@ u_tau = sqrt(<tau_w> / rho0) over the averaging window.
 
 The wall stress is an impulse, not a sample: the walls' force on the fluid oscillates as
 the fluid's layers pass over the wall lattice (at U / dx, faster than the samples), so
-every step adds dt (W^n + W^{n+1}) / 2 of the global wall force W (one Allreduce of one
-number a step, in runs with statistics only), as the integrator adds it to the momentum,
-and a sample reports the impulse since the previous one over rho A and the time between.
+every step adds dt (W^n + W^{n+1}) / 2 of the global wall force W (one Allreduce of a
+number per cell column a step, in runs with statistics only), as the integrator adds it to
+the momentum, and a sample reports the impulse since the previous one over rho A and the time between.
 
 The sums live in the checkpoint (root attributes), so that a run chained over restarts
 averages as one. Files: DIR/statistics.h5 and DIR/statistics.csv, rewritten at every
@@ -75,36 +76,20 @@ class Averager:
         self.last = [np.nan, 0.0]  # time and impulse of the previous sample
         self.window_impulse = 0.0  # impulse at the window's first sample
 
-    def local_sums(self, ps):
-        """This rank's per-bin sums and its bulk sums (mass, momentum along the flow,
-        kinetic energy)."""
+    def _rows(self, ps):
+        """Owned fluid rows inside the bins (mask), their bin, volume and velocity."""
         spec = self.spec
         fluid = ps.owned & (ps.kind == FLUID)
-        x = ps.x[fluid, spec.axis]
-        v = ps.v[fluid]
-        vol = ps.mass[fluid] / ps.rho[fluid]
-        k = np.floor((x - spec.lo) / (spec.hi - spec.lo) * spec.bins).astype(np.int64)
-        inside = (k >= 0) & (k < spec.bins)
-        k, vol, v = k[inside], vol[inside], v[inside]
-        u = v[:, spec.flow_axis]
-        cross = [ax for ax in range(3) if ax not in (spec.flow_axis, spec.axis)][0]
-        vv, w = v[:, cross], v[:, spec.axis]
-        values = (np.ones_like(u), u, vv, w, u * u, vv * vv, w * w, u * w,
-                  ps.nu_t[fluid][inside], ps.p[fluid][inside])
-        out = np.empty((spec.bins, len(FIELDS)))
-        for col, q in enumerate(values):
-            out[:, col] = np.bincount(k, weights=vol * q, minlength=spec.bins)
-        m = ps.mass[fluid]
-        bulk = [m.sum(), np.dot(m, ps.v[fluid, spec.flow_axis]),
-                0.5 * np.dot(m, np.sum(ps.v[fluid] ** 2, axis=1))]
-        return out, np.array(bulk)
+        k = np.floor((ps.x[:, spec.axis] - spec.lo) / (spec.hi - spec.lo) * spec.bins)
+        rows = fluid & (k >= 0) & (k < spec.bins)
+        return rows, k[rows].astype(np.int64), ps.mass[rows] / ps.rho[rows], ps.v[rows]
 
-    def evaluated(self, comm, ps, wall_acc, dt):
+    def evaluated(self, reduce, ps, wall_acc, dt):
         """After a force evaluation (collective): the global wall force along the flow, and
-        dt (W_before + W) / 2 added to the impulse (nothing for the first evaluation)."""
+        dt (W_before + W) / 2 added to the impulse (nothing for the first evaluation).
+        `reduce` is Simulation.column_sums (sums with the same bits on any rank count)."""
         fluid = ps.owned & (ps.kind == FLUID)
-        local = float(np.dot(ps.mass[fluid], wall_acc[fluid, self.spec.flow_axis]))
-        force = float(comm.sum([local])[0])
+        force = float(reduce(fluid, ps.mass[fluid] * wall_acc[fluid, self.spec.flow_axis])[0, 0])
         if np.isfinite(self.force):
             self.impulse += 0.5 * dt * (self.force + force)
         self.force = force
@@ -112,21 +97,27 @@ class Averager:
     def _stress(self, impulse, seconds):
         return -impulse / (self.spec.rho0 * self.spec.wall_area * seconds)
 
-    def sample(self, comm, ps, t):
+    def sample(self, reduce, ps, t):
         """One sample (collective): the bulk row [t, U_b, KE, KE', tau_w / rho] (tau_w
         averaged since the previous sample; the first sample takes the instant's); the
-        profile sums are added from spec.start on."""
+        profile sums are added from spec.start on. `reduce`: see evaluated."""
         spec = self.spec
-        local, bulk = self.local_sums(ps)
-        total = comm.sum(np.concatenate([local.ravel(), bulk]))
-        n = spec.bins * len(FIELDS)
-        mass, momentum, ke = total[n:]
+        fluid = ps.owned & (ps.kind == FLUID)
+        m, v = ps.mass[fluid], ps.v[fluid]
+        mass, momentum, ke = reduce(fluid, np.column_stack(
+            [m, m * v[:, spec.flow_axis], 0.5 * m * np.sum(v ** 2, axis=1)]))[0]
+        rows, k, vol, v = self._rows(ps)
+        u = v[:, spec.flow_axis]
+        cross = [ax for ax in range(3) if ax not in (spec.flow_axis, spec.axis)][0]
+        vv, w = v[:, cross], v[:, spec.axis]
+        values = (np.ones_like(u), u, vv, w, u * u, vv * vv, w * w, u * w, ps.nu_t[rows],
+                  ps.p[rows])
+        now = reduce(rows, np.column_stack([vol * q for q in values]), k, spec.bins)
         if np.isfinite(self.last[0]) and t > self.last[0]:
             stress = self._stress(self.impulse - self.last[1], t - self.last[0])
         else:
             stress = self._stress(self.force, 1.0)
         self.last = [t, self.impulse]
-        now = total[:n].reshape(spec.bins, len(FIELDS))
         vol = np.where(now[:, 0] > 0, now[:, 0], 1.0)
         fluct = 0.5 * spec.rho0 * float(np.sum(now[:, 4] + now[:, 5] + now[:, 6] - (
             now[:, 1] ** 2 + now[:, 2] ** 2 + now[:, 3] ** 2) / vol))

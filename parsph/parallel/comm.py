@@ -37,6 +37,23 @@ class Comm:
         """Element-wise global sum (float64; exact for integer counts below 2^53)."""
         return self._reduce(values, MPI.SUM)
 
+    def ordered_sum(self, partial, first, ncol):
+        """The sum over all ncol cell columns of the slab axis of per-column partial sums,
+        the same bits on any number of ranks. `partial` (n, ...) holds this rank's columns
+        first .. first + n - 1. A column belongs to one rank, whose rows are in the same
+        (cell, id) order on any decomposition, so its partial sum has the same bits on any
+        rank count; the other ranks add exact zeros to it in the Allreduce, and every rank
+        then adds the columns in index order."""
+        part = np.ascontiguousarray(partial, dtype=np.float64)
+        full = np.zeros((ncol,) + part.shape[1:])
+        full[first:first + len(part)] = part
+        total = np.empty_like(full)
+        self.mpi.Allreduce(full, total, op=MPI.SUM)
+        out = np.zeros(part.shape[1:])
+        for column in total:
+            out += column
+        return out
+
     def sum_int(self, values):
         arr = np.ascontiguousarray(values, dtype=np.int64)
         out = np.empty_like(arr)

@@ -46,6 +46,22 @@ class Slabs:
             return self.rank + 1
         return 0 if self.periodic else PROC_NULL
 
+    def column_sums(self, comm, columns, values, groups=None, ngroups=1):
+        """Sums of `values` (rows, k) over rows, per group (`groups`: 0 .. ngroups - 1 per
+        row), the same bits on any number of ranks (Comm.ordered_sum): `columns` are the
+        rows' global cell columns along the slab axis, all this rank's (owned rows, in
+        their sorted order). Returns (ngroups, k)."""
+        values = np.asarray(values, dtype=np.float64).reshape(len(columns), -1)
+        n = self.hi - self.lo
+        key = np.asarray(columns, dtype=np.int64) - self.lo
+        if groups is not None:
+            key = key * ngroups + groups
+        partial = np.empty((n * ngroups, values.shape[1]))
+        for j in range(values.shape[1]):
+            partial[:, j] = np.bincount(key, weights=values[:, j], minlength=n * ngroups)
+        total = comm.ordered_sum(partial.reshape(n, -1), self.lo, int(self.faces[-1]))
+        return total.reshape(ngroups, values.shape[1])
+
     def owner(self, column):
         """Owning rank of global cell coordinates `column` along the axis."""
         r = np.searchsorted(self.faces, column, side="right") - 1

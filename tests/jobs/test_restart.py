@@ -38,8 +38,8 @@ def test_restart_on_other_rank_count_is_bit_for_bit(tmp_path, first, second, ext
     a = np.loadtxt(whole / "probes.csv", delimiter=",", skiprows=1)
     b = np.loadtxt(split / "probes.csv", delimiter=",", skiprows=1)
     assert a.shape == b.shape and len(a) >= 10
-    np.testing.assert_array_equal(a[:, 0], b[:, 0])
-    np.testing.assert_allclose(a[:, 1:], b[:, 1:], rtol=1e-9, atol=1e-9)
+    # and the same values: a point's sums have the same bits on any number of ranks
+    np.testing.assert_array_equal(a, b)
     print(f"{first} ranks x {2 * M} steps == {first} ranks x {M} + {second} ranks x {M}: identical")
 
 
@@ -70,15 +70,11 @@ def test_truncated_checkpoint_is_detected_and_latest_falls_back(tmp_path):
         assert f.attrs["step"] == 20
 
 
-COVARIANCES = {"uu": ("u", "u"), "vv": ("v", "v"), "ww": ("w", "w"), "uw": ("u", "w")}
-
-
 @pytest.mark.parametrize("second", [2, 3])
 def test_channel_statistics_split_by_restart(tmp_path, second):
     """The channel's running averages (statistics.h5) and its bulk.csv after a restart equal
-    those of a whole run: bit for bit on the same rank count, to 1e-12 on another (the
-    ranks' partial sums add in another order; the covariances to 1e-12 of the second moments
-    they are the difference of)."""
+    those of a whole run bit for bit, on the same rank count and on another (the sums over
+    the ranks go column by column of the slab axis: Comm.ordered_sum)."""
     case = ["channel", "--set", "dx=0.008333333333333333", "--set", "lx=2", "--set", "ly=1",
             "--set", "stats_start=0.01"]
     whole, split = tmp_path / "whole", tmp_path / "split"
@@ -93,24 +89,12 @@ def test_channel_statistics_split_by_restart(tmp_path, second):
     b, ab = profiles.read(split / "statistics.h5")
     assert aa["samples"] == ab["samples"] >= 3
     for name in a:
-        if second == 2:
-            assert np.array_equal(a[name], b[name], equal_nan=True), name
-        elif name in COVARIANCES:
-            # <u'w'> = <uw> - <u><w>: the sums agree to 1e-12, the difference of two nearly
-            # equal moments to 1e-12 of the moment (slabs along x: every depth bin's sum
-            # adds partial sums of all the ranks, in another order on another count)
-            i, j = COVARIANCES[name]
-            moment = np.abs(a[name] + a[i] * a[j])
-            wet = np.isfinite(a[name])
-            assert np.array_equal(wet, np.isfinite(b[name])), name
-            assert np.all(np.abs(a[name] - b[name])[wet] <= 1e-12 * moment[wet]), name
-        else:
-            np.testing.assert_allclose(a[name], b[name], rtol=1e-12, atol=1e-300, err_msg=name)
+        assert np.array_equal(a[name], b[name], equal_nan=True), name
     for key in ("wall_stress", "u_tau"):
-        assert aa[key] == ab[key] if second == 2 else abs(aa[key] / ab[key] - 1) < 1e-12, key
+        assert aa[key] == ab[key], key
     ta = np.loadtxt(whole / "bulk.csv", delimiter=",", skiprows=1)
     tb = np.loadtxt(split / "bulk.csv", delimiter=",", skiprows=1)
     assert ta.shape == tb.shape
-    np.testing.assert_allclose(ta, tb, rtol=1e-9, atol=1e-12)
+    np.testing.assert_array_equal(ta, tb)
     print(f"channel statistics, 2 ranks x 200 steps == 2 x 100 + {second} x 100: "
           f"{aa['samples']} samples, u_tau {aa['u_tau']:.6f} m/s")

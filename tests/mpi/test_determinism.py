@@ -3,6 +3,8 @@
 Run under mpirun (pytest --with-mpi); every rank also runs the case alone on COMM_SELF and
 compares its owned particles with the serial result, by global id."""
 
+import dataclasses
+
 import numba
 import numpy as np
 import pytest
@@ -11,6 +13,8 @@ from mpi4py import MPI
 from parsph import api
 from parsph.neighbours import neighbour_ids
 from parsph.parallel.comm import Comm
+from parsph.probes import Sampler
+from parsph.statistics import Averager
 
 CASES = [
     ("dam_break", dict(dx=0.08)),  # 3-D, walls, box obstacle, gravity, LES (nu_T lagged)
@@ -45,6 +49,24 @@ def max_difference(par, ser):
     return {k: MPI.COMM_WORLD.allreduce(v, op=MPI.MAX) for k, v in worst.items()}
 
 
+def reductions(sim):
+    """What a run reports from sums over ranks at this instant: the diagnostics' sums, every
+    probe's values, a statistics sample (bulk row and profile sums), all exactly."""
+    sim.refresh_pressure()
+    d = sim.diagnostics()
+    out = [d["particles"], d["mass"], d["kinetic_energy"], d["max_u"], d["max_nu_t"]]
+    sampler = Sampler(sim.case.probes(), sim.phys, sim.grid)
+    if sampler.probes:
+        out += sampler.sample(sim.comm, sim.ps, sim.cells, sim.t, sim.slab_axis)
+    spec = sim.case.statistics()
+    if spec is not None:
+        averager = Averager(dataclasses.replace(spec, start=0.0))
+        averager.evaluated(sim.column_sums, sim.ps, sim.wall_acc, 0.0)
+        out += averager.sample(sim.column_sums, sim.ps, sim.t)
+        out += averager.sums.ravel().tolist()
+    return np.array(out, dtype=np.float64)
+
+
 def serial(case, tmp_path, params, steps=50, threads=1):
     before = numba.get_num_threads()
     numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
@@ -73,6 +95,11 @@ def test_identical_answers_with_load_balancing(mpi_tmp_path, tmp_path, case, par
     assert n == ser.n_global
     assert all(v == 0.0 for v in worst.values())
     assert par.t == ser.t and par.step == ser.step == 50
+    # what the run writes from sums over the ranks (diagnostics, probes, statistics): the
+    # same bits too (sums column by column of the slab axis)
+    got, want = reductions(par), reductions(ser)
+    assert len(got) == len(want) > 5
+    assert np.array_equal(got, want, equal_nan=True), np.flatnonzero(got != want)
 
 
 @pytest.mark.mpi(min_size=2)

@@ -28,14 +28,14 @@ def read(fluid):
     gauge = HeightGauge("H", 0.0, 0.0, 0.0, 1.0, 0.25 * DX)
     n = len(x)
     kern = NAMES["wendland"]
-    sums = np.zeros((len(gauge.points()), 6))
+    sums = np.zeros((len(gauge.points()), 3, 6))
     # one cell holding every particle: the interpolation then visits all of them
     point_sums(gauge.points(), x, np.zeros((n, 3)), np.full(n, 1000.0), np.zeros(n),
                np.full(n, 1000.0 * DX ** 3), kind.astype(np.uint8),
                np.ones(n, dtype=np.bool_), np.array([0, n], dtype=np.int64),
                np.zeros(3, dtype=np.int64), np.ones(3, dtype=np.int64),
-               np.full(3, -10.0), np.full(3, 100.0), 3, H, kern, sigma(kern, 3, H), sums)
-    return gauge.values(sums)[0]
+               np.full(3, -10.0), np.full(3, 100.0), 3, H, kern, sigma(kern, 3, H), 0, sums)
+    return gauge.values(sums.sum(axis=1))[0]
 
 
 @pytest.mark.parametrize("layers", [5, 12])
