@@ -29,7 +29,8 @@ def main(argv=None):
     ap.add_argument("--size", default="1600x900", help="view: image size WxH in pixels")
     ap.add_argument("--data", default=str(dam_break.DATA), help="dam_break: measured series")
     ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
-                    help="dam_break, dam_break_2d: another run to draw in the same figures")
+                    help="dam_break, dam_break_2d, channel: another run to draw in the "
+                    "same figures")
     ap.add_argument("--t-min", type=float, default=0.0, help="dam_break: start of the time axes (s)")
     ap.add_argument("--t-max", type=float, help="dam_break: end of the time axes (s)")
     args = ap.parse_args(argv)
@@ -40,6 +41,9 @@ def main(argv=None):
         result = channel.figures(args.dir)
         sys.stdout.write(json.dumps(result, indent=2) + "\n")
         sys.stdout.write(f"wrote {args.dir}/profiles.png, history.png, slices.png, metrics.json\n")
+        if args.compare:
+            channel.compare(args.dir, dict(item.split("=", 1) for item in args.compare))
+            sys.stdout.write(f"wrote {args.dir}/compare.png, figures_of_merit.md\n")
         return 0
     if args.what == "view":
         width, height = (int(v) for v in args.size.lower().split("x"))

@@ -21,6 +21,14 @@ velocity on a vertical and a horizontal slice, as in the seed) and DIR/metrics.j
 
 y is measured from the bed (z = 0), u_tau is that of the case, sqrt(g H sin(theta)), and
 the profiles' own u_tau (from the mean wall stress) is reported beside it.
+
+    python -m parsph.post channel DIR --compare LABEL=DIR [--compare LABEL=DIR ...]
+
+draws every run given (DIR under its folder's name, then the others) in DIR/compare.png (U+
+against y+, u'/u_tau against y/H, the bulk velocity and the wall stress over time) and
+writes DIR/figures_of_merit.md: one row per run with its settings (wall law, Cs, H / dx,
+domain) and the figures above, plus the mean bulk velocity over the window in u_tau.
+A run's directory needs only statistics.h5 and bulk.csv (the slices need a snapshot).
 """
 
 import json
@@ -98,6 +106,8 @@ def metrics(out_dir):
     res["fluctuation_energy_last_over_first_third"] = (
         float(np.mean(energy[-third:]) / np.mean(energy[:third]))
         if len(energy) >= 3 and np.mean(energy[:third]) > 0 else None)
+    res["bulk_velocity_window"] = ub
+    res["bulk_over_u_tau"] = ub / u_tau if ub > 0 else np.nan
     res["targets"] = {
         "wall_stress_rel": _target(res["wall_stress_over_gHsin"] - 1, "wall_stress_rel"),
         "u_plus_rel": _target(res["u_plus_worst_rel"], "u_plus_rel"),
@@ -207,3 +217,82 @@ def figures(out_dir):
         plt.close(fig)
     (out_dir / "metrics.json").write_text(json.dumps(res, indent=2) + "\n")
     return res
+
+
+def settings(attrs):
+    """The settings that tell the runs of a comparison apart."""
+    p = json.loads(attrs["parameters"])["case"]
+    return {"wall_law": p["wall_law"], "cs": p["cs"], "H/dx": p["depth"] / p["dx"],
+            "domain": f"{p['lx']:g}H x {p['ly']:g}H"}
+
+
+def _fmt(v, spec=".3f"):
+    return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, spec)
+
+
+def table(rows):
+    """figures_of_merit.md from {label: (settings, metrics)}."""
+    head = ("| run | wall law | Cs | H/dx | domain | window (s) | turnovers | U_b / u_tau | "
+            "tau_w / (rho g H sin) | U+ worst vs log law | u', v', w' worst vs N&N | "
+            "E' last / first third |")
+    lines = ["# Channel runs: figures of merit", "",
+             "Targets: wall stress within 3 %, U+ within 10 % of the log law for "
+             "30 < y+ < 0.2 Re_tau, intensities within 20 % of Nezu & Nakagawa for "
+             "0.1 < y/H < 0.6, the fluctuations' energy not decaying (ratio near 1).", "",
+             head, "|" + "---|" * (head.count("|") - 1)]
+    for label, (st, m) in rows.items():
+        w = m["intensity_worst_rel"]
+        lines.append(
+            f"| {label} | {st['wall_law']} | {st['cs']:g} | {st['H/dx']:.0f} | {st['domain']} | "
+            f"{m['window_s'][0]:.1f}-{m['window_s'][1]:.1f} | {_fmt(m['window_turnovers'], '.2f')} | "
+            f"{_fmt(m['bulk_over_u_tau'], '.2f')} | {_fmt(m['wall_stress_over_gHsin'])} | "
+            f"{_fmt(m['u_plus_worst_rel'])} | "
+            f"{', '.join(_fmt(w[k], '.2f') for k in ('u', 'v', 'w'))} | "
+            f"{_fmt(m['fluctuation_energy_last_over_first_third'])} |")
+    return "\n".join(lines) + "\n"
+
+
+def compare(out_dir, runs):
+    """compare.png and figures_of_merit.md of the runs {label: dir} (out_dir first)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    runs = {out_dir.name: out_dir, **{k: Path(v) for k, v in runs.items()}}
+    rows = {}
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    for label, d in runs.items():
+        res, data, attrs, bulk = metrics(d)
+        rows[label] = (settings(attrs), res)
+        h, u_tau, nu, _, _ = case_scales(attrs)
+        y = data["z"]
+        filled = data["volume"] > 0.5 * np.nanmax(data["volume"])
+        line, = axes[0, 0].semilogx(y[filled] * u_tau / nu, data["u"][filled] / u_tau, "o-",
+                                    ms=3, lw=0.8, label=label)
+        axes[0, 1].plot(y[filled] / h, np.sqrt(np.maximum(data["uu"][filled], 0)) / u_tau,
+                        "o-", ms=3, lw=0.8, color=line.get_color(), label=f"{label} u'")
+        axes[1, 0].plot(bulk["time_s"], bulk["bulk_velocity_ms"] / u_tau, lw=0.8,
+                        color=line.get_color(), label=label)
+        axes[1, 1].plot(bulk["time_s"], bulk["wall_stress_m2s2"] / u_tau ** 2, lw=0.6,
+                        color=line.get_color(), label=label)
+    yp = np.logspace(1, 3, 50)
+    axes[0, 0].semilogx(yp, np.log(yp) / KAPPA + C_LOG, "k--", lw=1, label="log law")
+    axes[0, 0].set_xlabel("y+")
+    axes[0, 0].set_ylabel("U+")
+    eta = np.linspace(0, 1, 50)
+    axes[0, 1].plot(eta, 2.30 * np.exp(-eta), "k--", lw=1, label="Nezu & Nakagawa u'")
+    axes[0, 1].set_xlabel("y / H")
+    axes[0, 1].set_ylabel("u' / u_tau")
+    axes[1, 0].set_xlabel("time [s]")
+    axes[1, 0].set_ylabel("U_b / u_tau")
+    axes[1, 1].axhline(1.0, color="k", lw=0.8)
+    axes[1, 1].set_xlabel("time [s]")
+    axes[1, 1].set_ylabel("tau_w / (rho g H sin)")
+    for ax in axes.ravel():
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out_dir / "compare.png", dpi=110)
+    plt.close(fig)
+    (out_dir / "figures_of_merit.md").write_text(table(rows))
+    return {label: m for label, (_, m) in rows.items()}
