@@ -13,8 +13,10 @@ psi = A u_tau H / (2 pi k) sin(2 pi k y / Ly) sin(pi z / H)^2 (1 + cos(2 pi x / 
 divergence free, zero at the bed and the surface, k = 2 pairs across the span.
 Bed (`wall_law`): generalised walls with the log-law stress rho u_tau^2 applied to the fluid
 next to them (wall_function.py), u_tau from each particle's own velocity (log_law) or from
-the velocity sampled h further up, at the seed's point M (sampled); or no-slip viscous
-walls (no_slip).
+the velocity sampled h further up, at the seed's point M (sampled, the default); or
+no-slip viscous walls (no_slip). The default is the better of the two wall functions in
+docs/validation/channel.md: from the log-law start its bed stress stays within 14 % of
+rho g H sin(theta) against 35 % for the particle's own velocity (H / dx = 12).
 Why Re_tau = 1000 at H / dx = 24: the first fluid layer sits at delta = dx/2, delta+ = 21
 (above the sublayer's 11), and the sampling height of the seed's wall function
 Delta + delta ~ 1.8 dx is at y+ = 75, in the log layer (y+ > 30); the log layer then spans
@@ -57,7 +59,7 @@ class Params:
     lx: float = param(4.0, "H", lo=0.5, hi=64.0, help="streamwise period over H")
     ly: float = param(2.0, "H", lo=0.5, hi=64.0, help="spanwise period over H")
     cs: float = param(0.12, lo=0.0, hi=1.0, help="Smagorinsky constant (0: no LES)")
-    wall_law: str = param("log_law", choices=("log_law", "sampled", "no_slip"),
+    wall_law: str = param("sampled", choices=("log_law", "sampled", "no_slip"),
                           help="bed: log-law stress from each particle's own velocity, from"
                                " the velocity sampled h further up (the seed's point M), or"
                                " no-slip viscous walls")

@@ -22,9 +22,10 @@ CASES = [
     ("dam_break_2d", dict(dx=0.08, les=True)),
     ("taylor_green", dict(nx=30, les=True)),  # periodic along the slab axis and across it
     # periodic slabs along x and y, a bed, a body force along x, statistics
-    ("channel", dict(dx=0.1 / 12, lx=2.0, ly=1.0, stats_start=0.0)),
     # the wall function samples the velocity at the seed's point M, h above the particle
-    ("channel", dict(dx=0.1 / 12, lx=2.0, ly=1.0, wall_law="sampled")),
+    ("channel", dict(dx=0.1 / 12, lx=2.0, ly=1.0, stats_start=0.0)),
+    # the wall function on the particle's own velocity
+    ("channel", dict(dx=0.1 / 12, lx=2.0, ly=1.0, wall_law="log_law")),
 ]
 
 

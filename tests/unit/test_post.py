@@ -84,16 +84,16 @@ def test_channel_figures_and_metrics(tmp_path):
     assert 0.5 < m["wall_stress_over_gHsin"] < 1.5
     assert set(m["targets"]) == {"wall_stress_rel", "u_plus_rel", "intensity_rel"}
     # a comparison with a run that kept only its tables (statistics.h5, bulk.csv)
-    other = tmp_path / "sampled"
+    other = tmp_path / "own"
     api.run("channel", other, max_steps=60, output_every=0.01, dx=0.1 / 12, lx=1.0, ly=1.0,
-            stats_start=0.0, wall_law="sampled")
+            stats_start=0.0, wall_law="log_law")
     shutil.rmtree(other / "snapshots")
-    both = channel.compare(out, {"seed M": other})
+    both = channel.compare(out, {"own u": other})
     assert (out / "compare.png").stat().st_size > 1000
-    assert both["ch"] == m and both["seed M"]["samples"] >= 2
+    assert both["ch"] == m and both["own u"]["samples"] >= 2
     rows = (out / "figures_of_merit.md").read_text().splitlines()
-    assert rows[-2].startswith("| ch | log_law | 0.12 | 12 | 1H x 1H |")
-    assert rows[-1].startswith("| seed M | sampled | 0.12 | 12 | 1H x 1H |")
+    assert rows[-2].startswith("| ch | sampled | 0.12 | 12 | 1H x 1H |")
+    assert rows[-1].startswith("| own u | log_law | 0.12 | 12 | 1H x 1H |")
 
 
 def test_dam_break_2d_front_against_martin_moyce(tmp_path):
