@@ -6,11 +6,15 @@ the package's sources (below NUMBA_CACHE_DIR when it is set, else below
 file's time stamp only, not on the functions it inlines from other modules: after a change
 to the Bonet-Lok inverse (physics/correction.py) the cached eddy-viscosity pass
 (physics/turbulence.py) went on running the old code. With the hash, any change to the
-sources compiles anew.
+sources compiles anew. Numba picks a kernel's cache directory when the kernel is decorated,
+from the configuration it read at its own import: a script that imported numba before
+parsph would decorate parsph's kernels with the source tree's __pycache__ (stale kernels
+again), so the configuration is re-read here when numba is already loaded.
 """
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 __version__ = "0.1.0"
@@ -37,3 +41,5 @@ def _numba_cache_dir():
 
 
 os.environ["NUMBA_CACHE_DIR"] = _numba_cache_dir()
+if "numba" in sys.modules:
+    sys.modules["numba"].core.config.reload_config()
