@@ -26,10 +26,32 @@ def divergence_term(mb, ux, uy, uz, rx, ry, rz, dw_r):
     return mb * (ux * rx + uy * ry + uz * rz) * dw_r
 
 
+# Below this |rho0 g . r_ab / B| the hydrostatic difference is summed as a series
+SERIES_LIMIT = 0.01
+
+
 @nb.njit(cache=True, inline="always")
 def hydrostatic_density_difference(gdotr, rho0, b, gamma):
-    """rho_a^H - rho_b^H for g . r_ab = gdotr (m^2/s^2)."""
-    base = 1.0 + rho0 * gdotr / b
+    """rho_a^H - rho_b^H for g . r_ab = gdotr (m^2/s^2).
+
+    Within a kernel support e = rho0 g . r_ab / B is small (|e| <= gamma g 2h / c0^2, about
+    5e-3 in the dam break): there (1 + e)^(1/gamma) - 1 is its binomial series to e^8, within
+    4e-16 of the result for |e| < SERIES_LIMIT (tests/unit/test_continuity.py), where
+    pow(1 + e, 1/gamma) - 1 loses about 1e-16 / e of it to cancellation, and it spares the
+    pass a pow per pair, a third of the force pass's time."""
+    e = rho0 * gdotr / b
+    if abs(e) < SERIES_LIMIT:
+        k = 1.0 / gamma
+        c2 = k * (k - 1.0) / 2.0
+        c3 = c2 * (k - 2.0) / 3.0
+        c4 = c3 * (k - 3.0) / 4.0
+        c5 = c4 * (k - 4.0) / 5.0
+        c6 = c5 * (k - 5.0) / 6.0
+        c7 = c6 * (k - 6.0) / 7.0
+        c8 = c7 * (k - 7.0) / 8.0
+        return rho0 * e * (k + e * (c2 + e * (c3 + e * (c4 + e * (c5 + e * (c6 + e * (
+            c7 + e * c8)))))))
+    base = 1.0 + e
     if base <= 0.0:
         return -rho0
     return rho0 * (base ** (1.0 / gamma) - 1.0)
