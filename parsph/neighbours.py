@@ -74,6 +74,18 @@ class CellList:
     start: np.ndarray
     ranges: np.ndarray
 
+    def global_coord(self, rows, axis):
+        """Global cell coordinate along `axis` of the rows selected by `rows` (the cell the
+        sort put them in; the linear index is x fastest, as in sort_order)."""
+        cell = self.cell[rows]
+        if axis == 0:
+            local = cell % self.dims[0]
+        elif axis == 1:
+            local = (cell // self.dims[0]) % self.dims[1]
+        else:
+            local = cell // (self.dims[0] * self.dims[1])
+        return local + self.lo[axis]
+
 
 def sort_order(grid, x, ids):
     """Row order by (cell, id), and the local cell bookkeeping before reordering.

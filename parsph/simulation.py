@@ -408,15 +408,8 @@ class Simulation:
         """Global sums over the owned rows selected by the mask `rows` of `values` (one
         row or (one, k) per selected row), per group if `groups` (0 .. ngroups - 1) is given:
         the same bits on any number of ranks (Slabs.column_sums). Returns (ngroups, k)."""
-        cl, axis = self.cells, self.slab_axis
-        cell = cl.cell[rows]
-        if axis == 0:
-            local = cell % cl.dims[0]
-        elif axis == 1:
-            local = (cell // cl.dims[0]) % cl.dims[1]
-        else:
-            local = cell // (cl.dims[0] * cl.dims[1])
-        return self.slabs.column_sums(self.comm, local + cl.lo[axis], values, groups, ngroups)
+        return self.slabs.column_sums(self.comm, self.cells.global_coord(rows, self.slab_axis),
+                                      values, groups, ngroups)
 
     def diagnostics(self):
         """Global (particles, mass, kinetic energy, max|u|, max nu_t, imbalance); the sums

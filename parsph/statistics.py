@@ -8,8 +8,8 @@ volume-weighted (V = m / rho), per bin
     V, V u, V v, V w, V u u, V v v, V w w, V u w, V nu_T, V p
 
 and one Allreduce adds the ranks' sums, column by column of the slab axis so that they have
-the same bits on any number of ranks (Slabs.column_sums); the run adds the samples from `start` on. The mean
-of q in a bin is sum V q / sum V, the Reynolds stresses <u'u'> = <uu> - <u><u> (time and
+the same bits on any number of ranks (Slabs.column_sums); the run adds the samples from
+`start` on. The mean of q in a bin is sum V q / sum V, the Reynolds stresses <u'u'> = <uu> - <u><u> (time and
 plane averages). Every sample also gives the flow's bulk figures (bulk velocity, kinetic
 energy, the resolved energy of the fluctuations about the plane means, 0.5 rho0 sum over
 the bins of V (<u'u'> + <v'v'> + <w'w'>) of this sample, and the wall stress over rho from
@@ -21,7 +21,8 @@ The wall stress is an impulse, not a sample: the walls' force on the fluid oscil
 the fluid's layers pass over the wall lattice (at U / dx, faster than the samples), so
 every step adds dt (W^n + W^{n+1}) / 2 of the global wall force W (one Allreduce of a
 number per cell column a step, in runs with statistics only), as the integrator adds it to
-the momentum, and a sample reports the impulse since the previous one over rho A and the time between.
+the momentum, and a sample reports the impulse since the previous one over rho A and the
+time between.
 
 The sums live in the checkpoint (root attributes), so that a run chained over restarts
 averages as one. Files: DIR/statistics.h5 and DIR/statistics.csv, rewritten at every
@@ -76,10 +77,10 @@ class Averager:
         self.last = [np.nan, 0.0]  # time and impulse of the previous sample
         self.window_impulse = 0.0  # impulse at the window's first sample
 
-    def _rows(self, ps):
-        """Owned fluid rows inside the bins (mask), their bin, volume and velocity."""
+    def _rows(self, ps, fluid):
+        """The rows of the mask `fluid` inside the bins (mask), their bin, volume and
+        velocity."""
         spec = self.spec
-        fluid = ps.owned & (ps.kind == FLUID)
         k = np.floor((ps.x[:, spec.axis] - spec.lo) / (spec.hi - spec.lo) * spec.bins)
         rows = fluid & (k >= 0) & (k < spec.bins)
         return rows, k[rows].astype(np.int64), ps.mass[rows] / ps.rho[rows], ps.v[rows]
@@ -106,7 +107,7 @@ class Averager:
         m, v = ps.mass[fluid], ps.v[fluid]
         mass, momentum, ke = reduce(fluid, np.column_stack(
             [m, m * v[:, spec.flow_axis], 0.5 * m * np.sum(v ** 2, axis=1)]))[0]
-        rows, k, vol, v = self._rows(ps)
+        rows, k, vol, v = self._rows(ps, fluid)
         u = v[:, spec.flow_axis]
         cross = [ax for ax in range(3) if ax not in (spec.flow_axis, spec.axis)][0]
         vv, w = v[:, cross], v[:, spec.axis]

@@ -34,6 +34,7 @@ def main(argv=None):
     ap.add_argument("--t-min", type=float, default=0.0, help="dam_break: start of the time axes (s)")
     ap.add_argument("--t-max", type=float, help="dam_break: end of the time axes (s)")
     args = ap.parse_args(argv)
+    runs = dict(item.split("=", 1) for item in args.compare)
     if args.what == "balance":
         sys.stdout.write(f"wrote {balance.figure(args.dir, args.png)}\n")
         return 0
@@ -41,8 +42,8 @@ def main(argv=None):
         result = channel.figures(args.dir)
         sys.stdout.write(json.dumps(result, indent=2) + "\n")
         sys.stdout.write(f"wrote {args.dir}/profiles.png, history.png, slices.png, metrics.json\n")
-        if args.compare:
-            channel.compare(args.dir, dict(item.split("=", 1) for item in args.compare))
+        if runs:
+            channel.compare(args.dir, runs)
             sys.stdout.write(f"wrote {args.dir}/compare.png, figures_of_merit.md\n")
         return 0
     if args.what == "view":
@@ -54,7 +55,6 @@ def main(argv=None):
             return 3
         sys.stdout.write(f"wrote {png} (t = {t:.6g} s)\n")
         return 0
-    runs = dict(item.split("=", 1) for item in args.compare)
     if args.what == "dam_break_2d":
         result = dam_break_2d.figures(args.dir, runs or None)
         sys.stdout.write(json.dumps(result, indent=2) + "\n")
