@@ -72,6 +72,25 @@ class Particles:
         n = len(cols["id"]) if "id" in cols else len(self.id[index])
         return Particles(n, owned=self.owned[index], **cols)
 
+    def extract(self, index, names=tuple(COLUMNS)):
+        """As take, but this set is consumed (left empty): the other columns are released
+        first and every column taken is released as soon as it is copied, so that the
+        copy never holds more than one column beside the original rows."""
+        owned = self.owned[index]
+        self._release(set(COLUMNS) - set(names))
+        cols = {}
+        for name in names:
+            cols[name] = getattr(self, name)[index]
+            self._release((name,))
+        return Particles(len(owned), owned=owned, **cols)
+
+    def _release(self, names):
+        """Replace columns `names` by empty ones (a consumed set; `owned` is left as it is,
+        so that it can still serve as the index of the rows being moved out)."""
+        for name in names:
+            dtype, width = COLUMNS[name]
+            setattr(self, name, np.zeros((0, 3) if width == 3 else (0,), dtype=dtype))
+
     def permute(self, order):
         """Reorder every column in place by the index array `order`, one column at a time."""
         for name in COLUMNS:
@@ -81,12 +100,17 @@ class Particles:
     @staticmethod
     def concatenate(parts):
         """One set holding the rows of `parts` in order (the first part itself, uncopied,
-        when the others are empty)."""
+        when the others are empty). The parts are consumed: each column of theirs is
+        released once it is joined, so that the join holds one column beside them."""
         if all(len(p) == 0 for p in parts[1:]):
             return parts[0]
-        cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in COLUMNS}
-        cols["owned"] = np.concatenate([p.owned for p in parts])
-        return Particles(len(cols["id"]), **cols)
+        owned = np.concatenate([p.owned for p in parts])
+        cols = {}
+        for name in COLUMNS:
+            cols[name] = np.concatenate([getattr(p, name) for p in parts])
+            for p in parts:
+                p._release((name,))
+        return Particles(len(owned), owned=owned, **cols)
 
 
 def pack(ps, index, names):

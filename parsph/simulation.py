@@ -361,9 +361,11 @@ class Simulation:
         every = self.run_opts.balance_every
         check = every and self.comm.size > 1 and (self.step + 1) % every == 0
         work = self._work() if check and self.run_opts.balance_cost == "work" else None
-        owned = ps.take(ps.owned, STATE)
+        # the old rows, their cell list and wall force are remade by the next evaluation:
+        # released before and while the owned rows are copied out
+        self.ps = self.cells = self.wall_acc = None
+        owned = ps.extract(ps.owned, STATE)
         del ps
-        self.ps = None  # free the old rows before the new ones are assembled
         self.halo.wrap(owned.x)
         owned = self._check_positions(owned)
         self.timers["integrate"] += time.perf_counter() - t0

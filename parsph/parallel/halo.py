@@ -84,7 +84,7 @@ class Halo:
                 x[:, ax] = lo + np.mod(x[:, ax] - lo, self.length[ax])
 
     def migrate(self, ps, multihop=False):
-        """Owned rows `ps` (halo rows already dropped) -> the rows this rank owns now.
+        """Owned rows `ps` (halo rows already dropped; consumed) -> the rows this rank owns now.
 
         In the step loop a particle moves at most one slab (checked). After the faces moved
         (multihop) particles travel neighbour to neighbour until every one is home: one
@@ -111,7 +111,8 @@ class Halo:
             from_left, from_right = self._swap(pack(ps, np.flatnonzero(go_left), STATE),
                                                pack(ps, np.flatnonzero(go_right), STATE),
                                                ncols(STATE))
-            ps = Particles.concatenate([ps.take(~away), unpack(from_left, STATE, True),
+            kept = ps.extract(~away) if np.any(away) else ps
+            ps = Particles.concatenate([kept, unpack(from_left, STATE, True),
                                         unpack(from_right, STATE, True)])
             if not multihop:
                 return ps
@@ -119,7 +120,8 @@ class Halo:
     # -- halo --------------------------------------------------------------------------------
 
     def build(self, ps):
-        """Owned rows `ps` -> owned rows followed by halo rows (slab neighbours, then images)."""
+        """Owned rows `ps` (consumed) -> owned rows followed by halo rows (slab neighbours,
+        then images)."""
         n = len(ps)
         ax = self.slabs.axis
         col = self.grid.coords(ps.x)[:, ax]
