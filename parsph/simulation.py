@@ -43,8 +43,14 @@ from .physics.walls import generalised_wall_pass
 
 log = logging.getLogger(__name__)
 
-WALL_WORK = 0.2  # cost of a wall row relative to a fluid row, before the first cell list
-ROW_WORK = 60.0  # per-row cost (sort, halo, integration) in neighbour visits, for "work"
+# Costs for balance_cost = "work", in visits of one candidate neighbour by a fluid row's
+# sweep. Measured on the dam break at dx = 0.04 m (1 rank, the force and wall passes timed
+# over groups of cell columns, at steps 20 and 2,000): a fluid row's force pass takes about
+# 24 ns per candidate, a wet wall row's pass 3 ns per candidate (it skips all but the fluid
+# ones), and every row about 0.5 us of sort, halo and integration.
+WALL_VISIT = 0.13  # a wall row's visit of a candidate, against a fluid row's
+ROW_WORK = 20.0  # per-row cost (sort, halo, integration)
+WALL_WORK = 0.08  # a wall row against a fluid row before the first cell list (wet or dry)
 
 
 def fluid_prefix(kind):
@@ -133,22 +139,23 @@ class Simulation:
         return np.where(kind == FLUID, 1.0, WALL_WORK)
 
     def _work(self):
-        """Neighbour visits of every owned row in the passes of the last evaluation (for
-        balance_cost "work"): the candidates of its cell's 9 neighbour ranges, once per pass
-        that visits them: fluid rows in the strain and force passes, wall rows in the wall
-        pass where a fluid row is among the candidates (generalised walls) or in the force
-        pass (dynamic). Per cell first, then per row: made only at balance checks."""
+        """Cost of every owned row in the last evaluation (for balance_cost "work"), from the
+        candidates of its cell's 9 neighbour ranges: a fluid row visits them once per sweep
+        (the force pass, and the strain-rate pass unless the strain rate lags a step), a
+        wall row at WALL_VISIT in the wall pass of generalised walls where a fluid row is among
+        them, and in the continuity of dynamic ones; plus ROW_WORK. Per cell first, then per
+        row: made only at balance checks."""
         cl, ps = self.cells, self.ps
         per_cell = (cl.ranges[:, :, 1] - cl.ranges[:, :, 0]).sum(axis=1).astype(np.float64)
         fluid = ps.kind[ps.owned] == FLUID
         cell = cl.cell[ps.owned]
-        walls = per_cell
+        walls = WALL_VISIT * per_cell
         if self.adami:
             fluid_before = fluid_prefix(ps.kind)
             wet = (fluid_before[cl.ranges[:, :, 1]] - fluid_before[cl.ranges[:, :, 0]]).sum(axis=1)
-            walls = np.where(wet > 0, per_cell, 0.0)
-        fluid_passes = 1.0 + float(self.phys.les)
-        return np.where(fluid, fluid_passes * per_cell[cell], walls[cell]) + ROW_WORK
+            walls = np.where(wet > 0, walls, 0.0)
+        sweeps = 1.0 + float(self.phys.les and self.phys.strain_rate != "previous")
+        return np.where(fluid, sweeps * per_cell[cell], walls[cell]) + ROW_WORK
 
     def rebalance(self, owned, work=None):
         """Move the slab faces to the quantiles of the load over cell columns (one
