@@ -104,10 +104,10 @@ class Runner:
                      "latest)", others, self.out / "checkpoints")
 
     def _temporaries(self):
-        """Files of writes that a crash interrupted (all are written to *.tmp and renamed)."""
-        return [p for d in (".", "snapshots", "checkpoints", "xdmf")
-                for p in (self.out / d).glob("*.tmp")] + list(self.out.glob(".*.tmp")) + \
-            list((self.out / "xdmf").glob(".*.tmp"))
+        """Files of writes that a crash interrupted (all are written to *.tmp, hidden or
+        not, and renamed), each once: pathlib's "*" matches hidden names too."""
+        return sorted({p for d in (".", "snapshots", "checkpoints", "xdmf")
+                       for pattern in ("*.tmp", ".*.tmp") for p in (self.out / d).glob(pattern)})
 
     def _clean_restart(self):
         """Continue from a checkpoint at time t, step n: what the run wrote after it (it was

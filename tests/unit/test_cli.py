@@ -70,3 +70,23 @@ def test_a_run_writes_the_output_layout(tmp_path):
         assert (out / rel).exists(), rel
     assert list((out / "checkpoints").glob("*.h5"))
     assert "done:" in r.stderr and "particle-steps/s" in r.stderr
+
+
+def test_restart_removes_the_temporaries_of_interrupted_writes(tmp_path):
+    """A run killed while writing leaves *.tmp files (the XDMF's is hidden); --restart
+    latest removes each one once and continues (it failed when a hidden temporary was
+    listed twice)."""
+    out = tmp_path / "run"
+    r = parsph("hydrostatic", "--max-steps", "5", "--out", str(out), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    planted = [out / ".hydrostatic.xdmf.12345.tmp", out / "snapshots" / "hydrostatic_00009.h5.tmp",
+               out / "xdmf" / ".hydrostatic_00009.xmf.12345.tmp", out / "probes.csv.tmp"]
+    for path in planted:
+        path.parent.mkdir(exist_ok=True)
+        path.write_text("cut short")
+    r = parsph("hydrostatic", "--max-steps", "8", "--out", str(out), "--restart", "latest",
+               cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "restarted from" in r.stderr
+    assert not [p for p in planted if p.exists()]
+    assert not list(out.rglob("*.tmp"))
