@@ -82,11 +82,12 @@ class Particles:
         for name in names:
             cols[name] = getattr(self, name)[index]
             self._release((name,))
+        self.owned = self.owned[:0]
         return Particles(len(owned), owned=owned, **cols)
 
     def _release(self, names):
-        """Replace columns `names` by empty ones (a consumed set; `owned` is left as it is,
-        so that it can still serve as the index of the rows being moved out)."""
+        """Replace columns `names` by empty ones (`owned` is emptied by the caller once the
+        last column is gone, as it may be the index of the rows being moved out)."""
         for name in names:
             dtype, width = COLUMNS[name]
             setattr(self, name, np.zeros((0, 3) if width == 3 else (0,), dtype=dtype))
@@ -110,6 +111,8 @@ class Particles:
             cols[name] = np.concatenate([getattr(p, name) for p in parts])
             for p in parts:
                 p._release((name,))
+        for p in parts:
+            p.owned = p.owned[:0]
         return Particles(len(owned), owned=owned, **cols)
 
 

@@ -96,6 +96,9 @@ class Simulation:
         self.sig = sigma(self.kern, phys.dim, phys.h)
         self.b = phys.rho0 * phys.c0 ** 2 / phys.gamma
         self.adami = phys.wall == "adami"
+        # the strain rate of the Smagorinsky model is taken in the previous step's force pass
+        # (one sweep per step) rather than by a sweep of its own
+        self.lagged = phys.les and phys.strain_rate == "previous"
         self.t = 0.0
         self.step = 0
         self.dt = 0.0
@@ -154,7 +157,7 @@ class Simulation:
             fluid_before = fluid_prefix(ps.kind)
             wet = (fluid_before[cl.ranges[:, :, 1]] - fluid_before[cl.ranges[:, :, 0]]).sum(axis=1)
             walls = np.where(wet > 0, walls, 0.0)
-        sweeps = 1.0 + float(self.phys.les and self.phys.strain_rate != "previous")
+        sweeps = 2.0 if self.phys.les and not self.lagged else 1.0
         return np.where(fluid, sweeps * per_cell[cell], walls[cell]) + ROW_WORK
 
     def rebalance(self, owned, work=None):
@@ -272,7 +275,7 @@ class Simulation:
             self._late_update(("p", "rho", "vw"))
         rows, cells = rows_of(ps), cells_of(cl, self.grid)
         model = self.model()
-        lagged = ph.les and ph.strain_rate == "previous"
+        lagged = self.lagged
         if ph.les and not (lagged and self.nu_t_known):
             # the first evaluation of a lagged run makes its own nu_T (there is no previous
             # force pass); a restart continues from the checkpoint's nu_T

@@ -30,6 +30,7 @@ def test_extract_equals_take_and_consumes():
     assert np.array_equal(got.owned, want.owned)
     # every column of the source is released, the ones not taken as well
     assert all(len(getattr(ps, name)) == 0 for name in COLUMNS)
+    assert len(ps) == 0 and ps.n_owned == 0 and len(ps.owned) == 0
 
 
 def test_concatenate_equals_numpy_and_consumes():
@@ -42,6 +43,7 @@ def test_concatenate_equals_numpy_and_consumes():
         assert np.array_equal(getattr(got, name), want[name]), name
     assert np.array_equal(got.owned, owned)
     assert all(len(getattr(p, name)) == 0 for p in parts for name in COLUMNS)
+    assert all(len(p.owned) == 0 for p in parts)
 
 
 def test_concatenate_returns_the_first_part_when_the_rest_is_empty():
