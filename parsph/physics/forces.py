@@ -27,6 +27,7 @@ import math
 
 import numba as nb
 
+from . import PAIR_MATH
 from ..kernels import dw
 from ..neighbours import separation
 from ..particles import FLUID, WALL
@@ -47,7 +48,7 @@ from .wall_function import (
 from .walls import seen_velocity
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
 def force_pass(rows, cells, model, rates):
     """rates of every owned row from its neighbours (records.py: Rows, Cells, Model,
     Rates)."""

@@ -26,6 +26,7 @@ import math
 
 import numba as nb
 
+from . import PAIR_MATH
 from ..kernels import dw
 from ..neighbours import separation
 from ..particles import FLUID, WALL
@@ -84,7 +85,7 @@ def smagorinsky(s, dim, lc2):
     return lc2 * strain_norm(g00, g01, g02, g10, g11, g12, g20, g21, g22)
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
 def eddy_viscosity_pass(rows, cells, model, nu_t):
     """nu_t of every owned fluid row (0 on walls), a sweep of its own before the force pass.
     Wall neighbours contribute their wall velocity: the extrapolated one (vw) for the

@@ -19,6 +19,7 @@ import math
 
 import numba as nb
 
+from . import PAIR_MATH
 from ..kernels import w
 from ..neighbours import separation
 from ..particles import FLUID, WALL
@@ -34,7 +35,7 @@ def seen_velocity(v, vw, b, mirrored):
     return v[b, 0], v[b, 1], v[b, 2]
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
 def generalised_wall_pass(rows, cells, model, fluid_before):
     """p, rho and vw of every owned wall row from its fluid neighbours (walls at rest:
     a_w = 0; records.py: Rows, Cells, Model), p no lower than model.p_floor. A wall with no
