@@ -12,12 +12,13 @@
     python -m parsph.post coherence DIR    channel: how much of the velocity fluctuation is
                                            resolved flow and how much particle noise ->
                                            DIR/coherence.csv, coherence.png [--since T]
-                                           [--patch N] [--compare LABEL=DIR]
+                                           [--t-max T] [--patch N] [--compare LABEL=DIR]
     python -m parsph.post view DIR         3-D view (ParaView) at --time -> DIR/view_<time>s.png
 """
 
 import argparse
 import json
+import math
 import sys
 
 from . import balance, channel, coherence, dam_break, dam_break_2d, pair_stress, view
@@ -45,7 +46,8 @@ def main(argv=None):
     ap.add_argument("--patch", type=int, default=4,
                     help="coherence: patch side in spacings (default 4; other sizes go to "
                     "DIR/coherence_pN.csv)")
-    ap.add_argument("--t-max", type=float, help="dam_break: end of the time axes (s)")
+    ap.add_argument("--t-max", type=float, help="dam_break: end of the time axes; coherence: "
+                    "the snapshots up to this time (s)")
     args = ap.parse_args(argv)
     runs = dict(item.split("=", 1) for item in args.compare)
     if args.what == "balance":
@@ -61,7 +63,8 @@ def main(argv=None):
         return 0
     if args.what == "coherence":
         try:
-            rows = coherence.table(args.dir, args.since, args.patch)
+            until = math.inf if args.t_max is None else args.t_max
+            rows = coherence.table(args.dir, args.since, args.patch, until)
         except FileNotFoundError as e:
             sys.stderr.write(f"python -m parsph.post coherence: {e}\n")
             return 2
@@ -69,7 +72,7 @@ def main(argv=None):
             size = (f"-u'w' {rms:.3f} u_tau^2" if name == "uw" else f"{name}' {rms:.3f} u_tau")
             sys.stdout.write(f"z/H {band}: {size}, coherent fraction {f:.2f}\n")
         per = len(coherence.BANDS) * len(coherence.COMPONENTS)
-        png = coherence.figure(args.dir, runs, args.since, args.patch)
+        png = coherence.figure(args.dir, runs, args.since, args.patch, until)
         sys.stdout.write(f"{len(rows) // per} snapshot(s); wrote {args.dir}/"
                          f"{coherence.csv_name(args.patch)}, {png.name}\n")
         return 0

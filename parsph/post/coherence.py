@@ -105,10 +105,10 @@ def csv_name(patch=4):
     return "coherence.csv" if patch == 4 else f"coherence_p{patch}.csv"
 
 
-def table(out_dir, since=0.0, patch=4):
+def table(out_dir, since=0.0, patch=4, until=math.inf):
     """The rows of every snapshot in DIR/snapshots (patches of `patch` spacings), written to
     DIR/csv_name(patch), or where the snapshots are gone (the validation page's runs keep
-    their tables) the rows of that file; returns those at t >= since (s)."""
+    their tables) the rows of that file; returns those at since <= t <= until (s)."""
     out_dir = Path(out_dir)
     paths = sorted((out_dir / "snapshots").glob("*.h5"))
     csv = out_dir / csv_name(patch)
@@ -125,7 +125,7 @@ def table(out_dir, since=0.0, patch=4):
             rows.append((float(t), float(lo), float(hi), name, float(rms), float(f)))
     else:
         raise FileNotFoundError(f"{out_dir}: no snapshots and no {csv.name}")
-    return [r for r in rows if r[0] >= since - 1e-9]
+    return [r for r in rows if since - 1e-9 <= r[0] <= until + 1e-9]
 
 
 def summary(rows):
@@ -140,14 +140,14 @@ def summary(rows):
     return out
 
 
-def figure(out_dir, runs=None, since=0.0, patch=4):
+def figure(out_dir, runs=None, since=0.0, patch=4, until=math.inf):
     """DIR/coherence.png: per band, the rms of u' and w' over u_tau and their coherent
     parts (rms sqrt(f)) over time, of DIR and of every run in `runs` ({label: dir}, each
     with its snapshots or coherence.csv)."""
     out_dir = Path(out_dir)
     plt, fig, axes, dirs = row_of_panels(out_dir, runs, len(BANDS))
     for label, d, colour in dirs:
-        rows = table(d, since, patch)
+        rows = table(d, since, patch, until)
         for ax, (lo, hi) in zip(axes, BANDS):
             for name, style in (("u", "-"), ("w", "--")):
                 sel = [r for r in rows if r[1] == lo and r[3] == name]

@@ -64,6 +64,9 @@ def test_table_of_a_run_and_from_its_csv(tmp_path):
     assert min(r[5] for r in fine if r[0] == 0.0 and r[3] == "w") > 0.94
     later = coherence.table(out, since=rows[-1][0])
     assert len(later) == 12 and later == rows[-12:]
+    # a window [since, until]: the first snapshot only
+    first = coherence.table(out, since=0.0, until=0.0)
+    assert len(first) == 12 and first == rows[:12]
     shutil.rmtree(out / "snapshots")
     # the table kept every snapshot, whatever `since` the last call asked for
     again = coherence.table(out)
