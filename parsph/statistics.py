@@ -5,15 +5,23 @@ A case declares `PlaneAverages` (Case.statistics): bins along one axis, where th
 starts and how often it samples. At every sample each rank sums over its owned fluid rows,
 volume-weighted (V = m / rho), per bin
 
-    V, V u, V v, V w, V u u, V v v, V w w, V u w, V nu_T, V p
+    V, V u, V v, V w, V u u, V v v, V w w, V u w, V nu_T, V p,
+    V dz, V dz^2, V u dz, V v dz, V w dz        (dz = z - the bin's centre)
 
 and one Allreduce adds the ranks' sums, column by column of the slab axis so that they have
 the same bits on any number of ranks (Slabs.column_sums); the run adds the samples from
-`start` on. The mean of q in a bin is sum V q / sum V, the Reynolds stresses <u'u'> = <uu> - <u><u> (time and
-plane averages). Every sample also gives the flow's bulk figures (bulk velocity, kinetic
-energy, the resolved energy of the fluctuations about the plane means, 0.5 rho0 sum over
-the bins of V (<u'u'> + <v'v'> + <w'w'>) of this sample, and the wall stress over rho from
-the force pass's wall force, parsph.physics.forces),
+`start` on. The mean of q in a bin is sum V q / sum V, the Reynolds stresses
+<u'u'> = <uu> - <u><u> (time and plane averages). A bin one spacing thick holds the mean
+profile's change across it too (near the bed at H / dx = 12 up to 0.4 u_tau rms in u'):
+the stresses about the bin's linear mean profile, uu_local = <u'u'> - cov(u, z)^2 / var(z)
+and likewise vv, ww, and uw_local = <u'w'> - cov(u, z) cov(w, z) / var(z), take it out
+(the fluctuations are uncorrelated with the height within a bin). A window whose first
+samples came from a checkpoint without the dz sums has no *_local profiles.
+
+Every sample also gives the flow's bulk figures (bulk velocity, kinetic energy, the
+resolved energy of the fluctuations about the plane means, 0.5 rho0 sum over the bins of
+V (<u'u'> + <v'v'> + <w'w'>) of this sample, and the wall stress over rho from the force
+pass's wall force, parsph.physics.forces),
 written from t = 0 to DIR/bulk.csv so that the approach to the steady state shows, and
 u_tau = sqrt(<tau_w> / rho0) over the averaging window.
 
@@ -40,7 +48,11 @@ from .particles import FLUID
 
 log = logging.getLogger("parsph")
 
-FIELDS = ("volume", "u", "v", "w", "uu", "vv", "ww", "uw", "nu_t", "p")
+FIELDS = ("volume", "u", "v", "w", "uu", "vv", "ww", "uw", "nu_t", "p", "dz", "dz2", "udz",
+          "vdz", "wdz")
+# the fields of the checkpoints written before the dz sums (a chained run goes on without
+# the *_local profiles)
+OLD_FIELDS = 10
 BULK = ["time [s]", "bulk_velocity [m/s]", "kinetic_energy [J]",
         "fluctuation_energy [J]", "wall_stress [m^2/s^2]"]
 
@@ -81,6 +93,7 @@ class Averager:
         self.force = np.nan  # the wall force of the last evaluation (sum m a, N)
         self.last = [np.nan, 0.0]  # time and impulse of the previous sample
         self.window_impulse = 0.0  # impulse at the window's first sample
+        self.local = True  # the window's sums include the dz sums from its first sample
 
     def _rows(self, ps, fluid):
         """The rows of the mask `fluid` inside the bins (mask), their bin, volume and
@@ -116,8 +129,9 @@ class Averager:
         u = v[:, spec.flow_axis]
         cross = [ax for ax in range(3) if ax not in (spec.flow_axis, spec.axis)][0]
         vv, w = v[:, cross], v[:, spec.axis]
+        dz = ps.x[rows, spec.axis] - spec.centres()[k]
         values = (np.ones_like(u), u, vv, w, u * u, vv * vv, w * w, u * w, ps.nu_t[rows],
-                  ps.p[rows])
+                  ps.p[rows], dz, dz * dz, u * dz, vv * dz, w * dz)
         now = reduce(rows, np.column_stack([vol * q for q in values]), k, spec.bins)
         if np.isfinite(self.last[0]) and t > self.last[0]:
             stress = self._stress(self.impulse - self.last[1], t - self.last[0])
@@ -139,6 +153,7 @@ class Averager:
     def attrs(self):
         """The running sums as checkpoint attributes."""
         return {"stats_sums": self.sums, "stats_samples": self.samples,
+                "stats_local": int(self.local),
                 "stats_window": np.array(self.window),
                 "stats_impulse": np.array([self.impulse, self.force, self.last[0], self.last[1],
                                            self.window_impulse])}
@@ -147,6 +162,10 @@ class Averager:
         if "stats_sums" not in attrs:
             return
         sums = np.asarray(attrs["stats_sums"], dtype=np.float64)
+        local = bool(attrs.get("stats_local", 1))
+        if sums.ndim == 2 and sums.shape[1] == OLD_FIELDS:
+            sums = np.hstack([sums, np.zeros((sums.shape[0], len(FIELDS) - OLD_FIELDS))])
+            local = False
         if sums.shape != self.sums.shape:
             raise ValueError(f"the checkpoint's statistics have {sums.shape[0]} bins, the case "
                              f"{self.sums.shape[0]}")
@@ -160,9 +179,24 @@ class Averager:
                      window[0], window[1], samples)
             return
         self.sums = sums.copy()
+        self.local = local
         self.samples = samples
         self.window = window
         self.window_impulse = window_i
+
+    def _local(self, out, mean):
+        """uu, vv, ww and uw about each bin's linear mean profile (module docstring); where
+        a bin's heights do not spread (a lattice's layer) nothing is taken out."""
+        width = (self.spec.hi - self.spec.lo) / self.spec.bins
+        with np.errstate(invalid="ignore"):
+            var_z = mean["dz2"] - mean["dz"] ** 2
+            spread = var_z > 1e-12 * width ** 2
+            inv = np.where(spread, 1.0 / np.where(spread, var_z, 1.0), 0.0)
+            cov = {q: mean[f"{q}dz"] - mean[q] * mean["dz"] for q in ("u", "v", "w")}
+        return {"uu_local": out["uu"] - cov["u"] ** 2 * inv,
+                "vv_local": out["vv"] - cov["v"] ** 2 * inv,
+                "ww_local": out["ww"] - cov["w"] ** 2 * inv,
+                "uw_local": out["uw"] - cov["u"] * cov["w"] * inv}
 
     def profiles(self):
         """{name: array over the bins} of the means and Reynolds stresses (NaN where a bin
@@ -176,9 +210,12 @@ class Averager:
                "uu": mean["uu"] - mean["u"] ** 2, "vv": mean["vv"] - mean["v"] ** 2,
                "ww": mean["ww"] - mean["w"] ** 2, "uw": mean["uw"] - mean["u"] * mean["w"],
                "nu_t": mean["nu_t"], "p": mean["p"]}
+        if self.local:
+            out.update(self._local(out, mean))
         span = self.window[1] - self.window[0]
         stress = (self._stress(self.last[1] - self.window_impulse, span)
                   if self.samples > 1 and span > 0 else np.nan)
         scalars = {"samples": self.samples, "window": list(self.window), "wall_stress": stress,
                    "u_tau": float(np.sqrt(stress)) if stress >= 0 else np.nan}
         return out, scalars
+

@@ -1,7 +1,9 @@
 """The statistics files of a run (parsph.statistics), written by rank 0 with serial h5py:
 
-    DIR/statistics.h5    datasets z, volume, u, v, w, uu, vv, ww, uw, nu_t, p (one value per
-                         bin; SI units); root attributes samples, window (s), wall_stress
+    DIR/statistics.h5    datasets z, volume, u, v, w, uu, vv, ww, uw, nu_t, p and, unless
+                         the window began on an older checkpoint, uu_local, vv_local,
+                         ww_local, uw_local (parsph.statistics; a value per bin; SI
+                         units); root attributes samples, window (s), wall_stress
                          (m^2/s^2), u_tau (m/s), time (s), and the run's parameters (JSON)
     DIR/statistics.csv   the same profiles as a table (header with units)
 
@@ -18,7 +20,9 @@ import numpy as np
 from .hdf5 import replace_file
 
 UNITS = {"z": "m", "volume": "m^3", "u": "m/s", "v": "m/s", "w": "m/s", "uu": "m^2/s^2",
-         "vv": "m^2/s^2", "ww": "m^2/s^2", "uw": "m^2/s^2", "nu_t": "m^2/s", "p": "Pa"}
+         "vv": "m^2/s^2", "ww": "m^2/s^2", "uw": "m^2/s^2", "nu_t": "m^2/s", "p": "Pa",
+         "uu_local": "m^2/s^2", "vv_local": "m^2/s^2", "ww_local": "m^2/s^2",
+         "uw_local": "m^2/s^2"}
 
 
 def write(out_dir, profiles, scalars, attrs):

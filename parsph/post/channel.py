@@ -71,9 +71,17 @@ def mkm():
             "u": np.sqrt(rs[:, 2]), "normal": np.sqrt(rs[:, 3]), "span": np.sqrt(rs[:, 4])}
 
 
+def about_bin_profiles(data):
+    """The profiles with the Reynolds stresses about each bin's linear mean profile where the
+    file has them (uu_local etc., parsph.statistics), else as they are (older files)."""
+    local = {q: data[f"{q}_local"] for q in ("uu", "vv", "ww", "uw") if f"{q}_local" in data}
+    return dict(data, **local), len(local) == 4
+
+
 def metrics(out_dir):
     out_dir = Path(out_dir)
     data, attrs = profiles.read(out_dir / "statistics.h5")
+    data, local = about_bin_profiles(data)
     h, u_tau, nu, lx, _ = case_scales(attrs)
     re_tau = u_tau * h / nu
     y = data["z"]
@@ -84,7 +92,8 @@ def metrics(out_dir):
     log_range = filled & (yp > 30) & (yp < 0.2 * re_tau)
     res = {"re_tau": re_tau, "u_tau_case": u_tau, "u_tau_profiles": float(attrs["u_tau"]),
            "wall_stress_over_gHsin": float(attrs["wall_stress"]) / u_tau ** 2,
-           "samples": int(attrs["samples"]), "window_s": [float(v) for v in attrs["window"]]}
+           "samples": int(attrs["samples"]), "window_s": [float(v) for v in attrs["window"]],
+           "stresses_about_bin_profiles": local}
     span = res["window_s"][1] - res["window_s"][0]
     bulk = np.genfromtxt(out_dir / "bulk.csv", delimiter=",", names=True)
     in_window = bulk["time_s"] >= res["window_s"][0] - 1e-9
