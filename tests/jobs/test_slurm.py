@@ -16,6 +16,7 @@ allocation, 30 s for each of the next three, a few seconds for the last.
 """
 
 import csv
+import math
 import os
 import pwd
 import re
@@ -264,7 +265,11 @@ def check_chain(slurm, out, ref, chain):
     t = re.findall(rf"restarted from {out / 'checkpoints' / second['from'].split('/')[-1]} "
                    r"at t = (\S+) s", logs[second["job"]])
     assert t, logs[second["job"]]
-    assert float(t[0]) % CHECKPOINT_EVERY < 2e-3  # on the checkpoint grid, within a step
+    # on the checkpoint grid, within a step after it: t less the grid point at or below it
+    # (t % CHECKPOINT_EVERY reads 0.76 % 0.02 as 0.02 - 1e-17; 1e-6 of a grid interval
+    # covers the log's 6 printed digits)
+    at = float(t[0])
+    assert at - math.floor(at / CHECKPOINT_EVERY + 1e-6) * CHECKPOINT_EVERY < 2e-3, at
 
     # 2. at least three allocations ended on the signal with a checkpoint, each taken up by the
     # next one; rank 1 left 5 s after rank 0, and the step still ended with status 4
