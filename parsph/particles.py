@@ -16,6 +16,15 @@ FLUID = 0
 WALL = 1
 KIND_NAMES = {FLUID: "fluid", WALL: "wall"}
 
+
+def fluid_prefix(kind):
+    """out[r] = number of fluid rows before row r (len(kind) + 1 entries): the fluid rows in
+    a row range [i, j) are out[j] - out[i], so a wall's cell ranges tell whether it is wet,
+    and a fluid row's out[r] is its index among the fluid rows."""
+    out = np.zeros(len(kind) + 1, dtype=np.int64)
+    np.cumsum(kind == FLUID, out=out[1:])
+    return out
+
 # name -> (dtype, width); width 3 columns are (n, 3) arrays.
 COLUMNS = {
     "id": (np.int64, 1),

@@ -32,10 +32,10 @@ from .parallel.decomposition import (
     predicted_imbalance,
 )
 from .parallel.halo import Halo
-from .particles import FLUID, HALO_LATE, STATE, Particles
+from .particles import FLUID, HALO_LATE, STATE, Particles, fluid_prefix
 from .physics.continuity import DDT
 from .physics.eos import pressure_pass
-from .physics.forces import force_pass
+from .physics.forces import force_evaluation
 from .physics.records import Carried, Model, Rates, cells_of, rows_of
 from .physics.turbulence import eddy_viscosity_pass
 from .physics.wall_function import mode as wall_mode
@@ -51,14 +51,6 @@ log = logging.getLogger(__name__)
 WALL_VISIT = 0.13  # a wall row's visit of a candidate, against a fluid row's
 ROW_WORK = 20.0  # per-row cost (sort, halo, integration)
 WALL_WORK = 0.08  # a wall row against a fluid row before the first cell list (wet or dry)
-
-
-def fluid_prefix(kind):
-    """out[r] = number of fluid rows before row r (len(kind) + 1 entries): the fluid rows in
-    a row range [i, j) are out[j] - out[i], so a wall's cell ranges tell whether it is wet."""
-    out = np.zeros(len(kind) + 1, dtype=np.int64)
-    np.cumsum(kind == FLUID, out=out[1:])
-    return out
 
 
 class RunFailed(RuntimeError):
@@ -290,8 +282,9 @@ class Simulation:
                       not self.adami)
         rows, cells = rows_of(ps), cells_of(cl, self.grid)
         model = self.model()
+        fluid_before = fluid_prefix(ps.kind)
         if self.adami:
-            generalised_wall_pass(rows, cells, model, fluid_prefix(ps.kind))
+            generalised_wall_pass(rows, cells, model, fluid_before)
         self.timers["walls"] += time.perf_counter() - t0
         if self.adami:
             self._late_update(("p", "rho", "vw"))
@@ -306,7 +299,7 @@ class Simulation:
         t0 = time.perf_counter()
         rates = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), ps.shift,
                       np.zeros(len(ps)) if lagged else ps.nu_t, np.zeros((len(ps), 3)))
-        force_pass(rows, cells, model._replace(strain_in_pass=lagged), rates)
+        force_evaluation(rows, cells, model._replace(strain_in_pass=lagged), rates, fluid_before)
         acc, drho = rates.acc, rates.drho
         self.wall_acc = rates.wall  # rows of self.ps: the force of the walls, for statistics
         if lagged:

@@ -22,8 +22,9 @@ DDT = {"none": DDT_NONE, "molteni": DDT_MOLTENI, "fourtakas": DDT_FOURTAKAS}
 
 @nb.njit(cache=True, inline="always")
 def divergence_term(mb, ux, uy, uz, rx, ry, rz, dw_r):
-    """m_b u_ab . grad_a W_ab; dw_r = W'(r) / r."""
-    return mb * (ux * rx + uy * ry + uz * rz) * dw_r
+    """m_b u_ab . grad_a W_ab; dw_r = W'(r) / r. Without renormalisation the factor of m_b,
+    (u_ab . r_ab) W'(r) / r, is the same from both particles of a pair."""
+    return mb * ((ux * rx + uy * ry + uz * rz) * dw_r)
 
 
 # Below this |rho0 g . r_ab / B| the hydrostatic difference is summed as a series
@@ -58,9 +59,16 @@ def hydrostatic_density_difference(gdotr, rho0, b, gamma):
 
 
 @nb.njit(cache=True, inline="always")
-def diffusion_term(variant, coeff, vb, rho_a, rho_b, gdotr, r2, eta2, dw_r, rho0, b, gamma):
-    """2 delta h c0 V_b psi_ab (r_ab . grad_a W_ab) / (r^2 + eta^2); coeff = 2 delta h c0."""
+def density_difference(variant, rho_a, rho_b, gdotr, rho0, b, gamma):
+    """psi_ab (kg/m^3) for g . r_ab = gdotr (m^2/s^2)."""
     psi = rho_a - rho_b
     if variant == DDT_FOURTAKAS:
         psi -= hydrostatic_density_difference(gdotr, rho0, b, gamma)
-    return coeff * vb * psi * r2 * dw_r / (r2 + eta2)
+    return psi
+
+
+@nb.njit(cache=True, inline="always")
+def diffusion_factor(coeff, r2, eta2, dw_r):
+    """2 delta h c0 (r_ab . grad_a W_ab) / (r^2 + eta^2), the same from both particles of a
+    pair (the density diffusion's term is V_b psi_ab times it); coeff = 2 delta h c0."""
+    return coeff * r2 * dw_r / (r2 + eta2)

@@ -1,5 +1,23 @@
 """The force pass: continuity, momentum and the shifting gradient in one sweep over the
-neighbours of every owned particle (terms in continuity.py, momentum.py, shifting.py).
+pairs of particles (terms in continuity.py, momentum.py, shifting.py).
+
+Every pair within the support is evaluated once and its terms are added to both particles
+(Newton's third law; the density diffusion's psi and everything with the other particle's
+mass or volume is computed from each side, as the other particle sees it: r and u negated,
+which is exact). Rows are walked in their (cell, id) order, owned and halo alike, each with
+the neighbours after it in that order, and pairs with no owned row are skipped: every owned
+particle then receives its pair terms in the order of its neighbours on any number of ranks
+(the rows before it that are its neighbours are all on its rank, in the same order), so
+the results keep their bits across decompositions.
+
+Threads: the rows are cut into contiguous bands of about equal work, one for each thread
+(band_pass). A band's walk begins at the first row that can be a neighbour of one of its
+rows; the rows before the band give its rows their side of those pairs, in row order, before
+the band's own rows walk theirs, and a band's row takes only its own side of a pair with a
+row after the band. Each side of a pair is computed by the same code whichever band walks
+it, and each row still gets its terms in the order of its neighbours, so the bits do not
+depend on the number of threads either. The pairs across a band's edges are computed from
+each side (their shared part twice): 7 % more work on 2 bands at dx = 0.04.
 
 Fluid rows get drho/dt, du/dt (including gravity) and the shifting displacement rate
 (m/s; multiplied by dt at the next drift). The shifting speed is max(|u_a|, shift_u), with
@@ -30,12 +48,27 @@ import numba as nb
 from . import PAIR_MATH
 from ..kernels import dw
 from ..neighbours import separation
-from ..particles import FLUID, WALL
-from .continuity import DDT_NONE, diffusion_term, divergence_term
+from ..particles import FLUID, fluid_prefix
+from .continuity import DDT_NONE, density_difference, diffusion_factor, divergence_term
 from .correction import correction_matrix
-from .momentum import pressure_factor, still_pressure, viscous_factor
+from .momentum import (
+    pair_pressure,
+    pair_viscosity,
+    pressure_factor,
+    still_pressure,
+    viscous_factor,
+)
+from .bands import pair_sums
 from .shifting import surface_threshold
-from .turbulence import STRAIN_ZERO, length_squared, smagorinsky, strain_add
+from .turbulence import (
+    STRAIN_ZERO,
+    length_squared,
+    smagorinsky,
+    strain_add,
+    strain_products,
+    strain_row,
+    strain_scatter,
+)
 from .wall_function import (
     WALL_LAW_NORMAL_VISCOSITY,
     normal_axis,
@@ -48,10 +81,47 @@ from .wall_function import (
 from .walls import seen_velocity
 
 
-@nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
-def force_pass(rows, cells, model, rates):
-    """rates of every owned row from its neighbours (records.py: Rows, Cells, Model,
-    Rates)."""
+def force_evaluation(rows, cells, model, rates, fluid_before=None, bands=None):
+    """The force pass with its sums (allocated here) in `bands` bands (default: one for each
+    Numba thread; the results do not depend on it); fluid_before: see Sums (made here when
+    not given)."""
+    if fluid_before is None:
+        fluid_before = fluid_prefix(rows.kind)
+    bands = nb.get_num_threads() if bands is None else bands
+    force_pass(rows, cells, model, rates, pair_sums(model, cells, rows.kind, fluid_before, bands))
+
+
+@nb.njit(cache=True, inline="always")
+def corrected(corr, i, rx, ry, rz, renorm):
+    """L r of the fluid row with index i in the sums (renormalised continuity), else r."""
+    if not renorm:
+        return rx, ry, rz
+    l00 = corr[i, 0]
+    l01 = corr[i, 1]
+    l02 = corr[i, 2]
+    l11 = corr[i, 3]
+    l12 = corr[i, 4]
+    l22 = corr[i, 5]
+    return (l00 * rx + l01 * ry + l02 * rz, l01 * rx + l11 * ry + l12 * rz,
+            l02 * rx + l12 * ry + l22 * rz)
+
+
+@nb.njit(cache=True, parallel=True)
+def force_pass(rows, cells, model, rates, sums):
+    """rates of every owned row from the pairs it is in (records.py: Rows, Cells, Model,
+    Rates, Sums), a band of rows for each thread."""
+    for t in nb.prange(sums.bounds.shape[0] - 1):
+        band_pass(rows, cells, model, rates, sums, t)
+
+
+@nb.njit(cache=True, fastmath=PAIR_MATH)
+def band_pass(rows, cells, model, rates, sums, t):
+    """The rates of the rows [lo, hi) of band t. Its walk starts at the first row that can
+    be a neighbour of the band: the rows before lo give the band's rows only their side of
+    their pairs (in the order of the rows, as the rows in the band do after them), the rows
+    of the band both sides, except to the rows after hi, which take their own side in their
+    band. Each side of a pair is the same code whichever band walks it, so the results keep
+    their bits on any number of bands."""
     x = rows.x
     v = rows.v
     vw = rows.vw
@@ -68,6 +138,15 @@ def force_pass(rows, cells, model, rates):
     shift = rates.shift
     nu_t_next = rates.nu_t
     wall_acc = rates.wall
+    fluid_before = sums.fluid_before
+    lo = sums.bounds[t]
+    hi = sums.bounds[t + 1]
+    base = t * sums.window  # the band's ring
+    mask = sums.window - 1
+    st = sums.strain
+    grad = sums.grad
+    wsum = sums.wall
+    corr = sums.corr
     dim = model.dim
     h = model.h
     kern = model.kern
@@ -80,189 +159,301 @@ def force_pass(rows, cells, model, rates):
     gx = model.gx
     gy = model.gy
     gz = model.gz
-    bfx = model.fx
-    bfy = model.fy
-    bfz = model.fz
     ddt = model.ddt
-    delta = model.delta
     adami = model.adami
     wall_law = model.wall_law
-    dx = model.dx
-    wall_sample = model.wall_sample
-    slab_axis = model.slab_axis
-    shift_a = model.shift_a
-    shift_u = model.shift_u
-    renorm = model.renorm
     strain = model.strain_in_pass
-    lc2 = (model.cs * h) * (model.cs * h)
-    mixing_depth = model.mixing_depth
     still_depth = model.still_depth
     g_up = gz if dim == 3 else gy  # gravity along the last axis (z in 3-D, y in 2-D)
-    n = x.shape[0]
     r2max = 4.0 * h * h
     eta2 = 0.01 * h * h
     visc_coeff = 2.0 * (dim + 2)
-    ddt_coeff = 2.0 * delta * h * c0
-    for a in nb.prange(n):
-        if not owned[a]:
+    ddt_coeff = 2.0 * model.delta * h * c0
+    renorm = model.renorm
+    shift_a = model.shift_a
+    shift_u = model.shift_u
+    shifting = shift_a > 0.0
+    wall_sample = model.wall_sample
+    dx = model.dx
+    mixing_depth = model.mixing_depth
+    lc2 = (model.cs * h) * (model.cs * h)
+    for a in range(lo, hi):
+        # each row's rates start from its body forces
+        acc[a, 0] = 0.0
+        acc[a, 1] = 0.0
+        acc[a, 2] = 0.0
+        drho[a] = 0.0
+        wall_acc[a, 0] = 0.0
+        wall_acc[a, 1] = 0.0
+        wall_acc[a, 2] = 0.0
+        if kind[a] != FLUID:
             continue
-        c = cell[a]
-        if kind[a] == WALL:
-            acc[a, 0] = 0.0
-            acc[a, 1] = 0.0
-            acc[a, 2] = 0.0
-            shift[a, 0] = 0.0
-            shift[a, 1] = 0.0
-            shift[a, 2] = 0.0
-            dr = 0.0
-            if not adami:
-                for k in range(9):
-                    for f in range(ranges[c, k, 0], ranges[c, k, 1]):
-                        if kind[f] != FLUID:
-                            continue
-                        rx, ry, rz, r2 = separation(x, a, f)
-                        if r2 >= r2max:
-                            continue
-                        r = math.sqrt(r2)
-                        dw_r = dw(r, h, kern, sig) / r
-                        dr += divergence_term(mass[f], v[a, 0] - v[f, 0], v[a, 1] - v[f, 1],
-                                              v[a, 2] - v[f, 2], rx, ry, rz, dw_r)
-            drho[a] = dr
-            if strain:
-                nu_t_next[a] = 0.0
-            wall_acc[a, 0] = 0.0
-            wall_acc[a, 1] = 0.0
-            wall_acc[a, 2] = 0.0
-            continue
-
-        rho_a = rho[a]
-        pa = p[a] - still_pressure(x[a, dim - 1], still_depth, rho0, g_up)
-        pa_rho2 = pa / (rho_a * rho_a)
-        nu_a = nu0 + nu_t[a]
-        ax = gx + bfx
-        ay = gy + bfy
-        az = gz + bfz
+        i = fluid_before[a]
+        ax = gx + model.fx
+        ay = gy + model.fy
+        az = gz + model.fz
         if still_depth > 0.0 and x[a, dim - 1] < still_depth:
             # the still water's pressure gradient, exactly: -(1/rho) d p_still / dz
             if dim == 3:
-                az -= rho0 / rho_a * g_up
+                az -= rho0 / rho[a] * g_up
             else:
-                ay -= rho0 / rho_a * g_up
-        dr = 0.0
-        gc0 = gc1 = gc2 = 0.0
-        gp0 = gp1 = gp2 = 0.0
-        r_wall = 1e30
-        wv0 = wv1 = wv2 = 0.0
-        wf0 = wf1 = wf2 = 0.0
-        divr = 0.0
-        st = STRAIN_ZERO
-        l00 = l11 = l22 = 1.0
-        l01 = l02 = l12 = 0.0
+                ay -= rho0 / rho[a] * g_up
+        acc[a, 0] = ax
+        acc[a, 1] = ay
+        acc[a, 2] = az
         if renorm:
-            l00, l01, l02, l11, l12, l22 = correction_matrix(x, rho, mass, ranges, c, a, h, kern,
-                                                             sig, dim)
+            l00, l01, l02, l11, l12, l22 = correction_matrix(x, rho, mass, ranges, cell[a], a, h,
+                                                             kern, sig, dim)
+            corr[i, 0] = l00
+            corr[i, 1] = l01
+            corr[i, 2] = l02
+            corr[i, 3] = l11
+            corr[i, 4] = l12
+            corr[i, 5] = l22
+    for a in range(sums.starts[t], hi):
+        c = cell[a]
+        fluid_a = kind[a] == FLUID
+        own = a >= lo  # a row of the band (its side of its pairs is taken here)
+        first = a + 1 if own else lo
+        if not fluid_a:
+            wet = 0
+            for k in range(9):
+                j0 = max(ranges[c, k, 0], first)
+                j1 = ranges[c, k, 1] if own else min(ranges[c, k, 1], hi)
+                if j1 > j0:
+                    wet += fluid_before[j1] - fluid_before[j0]
+            if wet == 0:
+                continue
+        ia = fluid_before[a]
+        sa = base + (ia & mask)  # the row's slot in the band's rings
+        rho_a = rho[a]
+        ma = mass[a]
+        va = ma / rho_a
+        pa = p[a] - still_pressure(x[a, dim - 1], still_depth, rho0, g_up)
+        pa_rho2 = pa / (rho_a * rho_a)
+        nu_a = nu0 + nu_t[a]
+        # row a's sums so far (from the rows before it), carried on in registers
+        ax = acc[a, 0] if own else 0.0
+        ay = acc[a, 1] if own else 0.0
+        az = acc[a, 2] if own else 0.0
+        dr = drho[a] if own else 0.0
+        s_a = strain_row(st, sa) if strain and fluid_a and own else STRAIN_ZERO
         for k in range(9):
-            for j in range(ranges[c, k, 0], ranges[c, k, 1]):
+            j1 = ranges[c, k, 1] if own else min(ranges[c, k, 1], hi)
+            for j in range(max(ranges[c, k, 0], first), j1):
+                fluid_b = kind[j] == FLUID
+                if not (fluid_a or fluid_b) or not (owned[a] or owned[j]):
+                    continue
                 rx, ry, rz, r2 = separation(x, a, j)
                 if r2 >= r2max or r2 == 0.0:
                     continue
+                other = j < hi  # j's side is taken here too
                 r = math.sqrt(r2)
                 dwv = dw(r, h, kern, sig)
                 dw_r = dwv / r
+                ib = fluid_before[j]
+                sb = base + (ib & mask)
                 mb = mass[j]
                 rho_b = rho[j]
                 vb = mb / rho_b
-                wall_b = kind[j] == WALL
-                # continuity uses the neighbour's own velocity (prescribed on walls)
-                cx = l00 * rx + l01 * ry + l02 * rz
-                cy = l01 * rx + l11 * ry + l12 * rz
-                cz = l02 * rx + l12 * ry + l22 * rz
-                dr += divergence_term(mb, v[a, 0] - v[j, 0], v[a, 1] - v[j, 1],
-                                      v[a, 2] - v[j, 2], cx, cy, cz, dw_r)
-                if ddt != DDT_NONE and not wall_b:
-                    gdotr = gx * rx + gy * ry + gz * rz
-                    dr += diffusion_term(ddt, ddt_coeff, vb, rho_a, rho_b, gdotr, r2, eta2,
-                                         dw_r, rho0, b, gamma)
                 pb = p[j] - still_pressure(x[j, dim - 1], still_depth, rho0, g_up)
-                fac = pressure_factor(mb, pa_rho2, pb / (rho_b * rho_b), dw_r)
-                if wall_law and wall_b:
-                    # grad psi, the solid fraction's gradient; the log law sets the wall stress
-                    gp0 += vb * dw_r * rx
-                    gp1 += vb * dw_r * ry
-                    gp2 += vb * dw_r * rz
-                    r_wall = min(r_wall, r)
-                    if wall_law == WALL_LAW_NORMAL_VISCOSITY:
-                        # the viscous force of the wall, of which only its wall-normal part
-                        # is kept (after the loop, once the normal is known)
-                        ubx, uby, ubz = seen_velocity(v, vw, j, adami)
-                        udotr = ((v[a, 0] - ubx) * rx + (v[a, 1] - uby) * ry
-                                 + (v[a, 2] - ubz) * rz)
-                        fv = viscous_factor(mb, visc_coeff, nu_a, nu0 + nu_t[j], rho_a, rho_b,
-                                            udotr, r2, eta2, dw_r)
-                        wv0 += fv * rx
-                        wv1 += fv * ry
-                        wv2 += fv * rz
-                else:
-                    ubx, uby, ubz = seen_velocity(v, vw, j, adami and wall_b)
-                    ux = v[a, 0] - ubx
-                    uy = v[a, 1] - uby
-                    uz = v[a, 2] - ubz
+                pb_rho2 = pb / (rho_b * rho_b)
+                nu_b = nu0 + nu_t[j]
+                if not (fluid_a and fluid_b):
+                    # a fluid row f and a wall row w, r = x_f - x_w: the fluid's terms (the
+                    # wall's too with dynamic boundaries)
+                    if fluid_a:
+                        f, w, i, si, sx, sy, sz = a, j, ia, sa, rx, ry, rz
+                        rho_f, pf_rho2, nu_f, m_f = rho_a, pa_rho2, nu_a, ma
+                        rho_w, pw_rho2, nu_w, mw, vol_w = rho_b, pb_rho2, nu_b, mb, vb
+                        take_f, take_w = own, other
+                    else:
+                        f, w, i, si, sx, sy, sz = j, a, ib, sb, -rx, -ry, -rz
+                        rho_f, pf_rho2, nu_f, m_f = rho_b, pb_rho2, nu_b, mb
+                        rho_w, pw_rho2, nu_w, mw, vol_w = rho_a, pa_rho2, nu_a, ma, va
+                        take_f, take_w = other, own
+                    if take_w and not adami:
+                        d_w = divergence_term(m_f, v[w, 0] - v[f, 0], v[w, 1] - v[f, 1],
+                                              v[w, 2] - v[f, 2], -sx, -sy, -sz, dw_r)
+                        if fluid_a:
+                            drho[w] += d_w
+                        else:
+                            dr += d_w
+                    if not take_f:
+                        continue
+                    cx, cy, cz = corrected(corr, i, sx, sy, sz, renorm)
+                    d_f = divergence_term(mw, v[f, 0] - v[w, 0], v[f, 1] - v[w, 1],
+                                          v[f, 2] - v[w, 2], cx, cy, cz, dw_r)
+                    fac = pressure_factor(mw, pf_rho2, pw_rho2, dw_r)
+                    ubx, uby, ubz = seen_velocity(v, vw, w, adami)
+                    ux = v[f, 0] - ubx
+                    uy = v[f, 1] - uby
+                    uz = v[f, 2] - ubz
+                    udotr = ux * sx + uy * sy + uz * sz
+                    if wall_law:
+                        # grad psi, the solid fraction's gradient; the log law sets the wall
+                        # stress after the sweep
+                        wsum[si, 0] += vol_w * dw_r * sx
+                        wsum[si, 1] += vol_w * dw_r * sy
+                        wsum[si, 2] += vol_w * dw_r * sz
+                        wsum[si, 3] = min(wsum[si, 3], r)
+                        if wall_law == WALL_LAW_NORMAL_VISCOSITY:
+                            # the wall's viscous force, of which only its wall-normal part is
+                            # kept (after the sweep, once the normal is known)
+                            fv = viscous_factor(mw, visc_coeff, nu_f, nu_w, rho_f, rho_w, udotr,
+                                                r2, eta2, dw_r)
+                            wsum[si, 4] += fv * sx
+                            wsum[si, 5] += fv * sy
+                            wsum[si, 6] += fv * sz
+                    else:
+                        fac += viscous_factor(mw, visc_coeff, nu_f, nu_w, rho_f, rho_w, udotr,
+                                              r2, eta2, dw_r)
+                    see_strain = strain and not wall_law
+                    f_s = vol_w * dw_r
+                    if fluid_a:
+                        dr += d_f
+                        ax += fac * sx
+                        ay += fac * sy
+                        az += fac * sz
+                        if see_strain:
+                            s_a = strain_add(s_a, f_s, strain_products(ux, uy, uz, sx, sy, sz))
+                    else:
+                        drho[f] += d_f
+                        acc[f, 0] += fac * sx
+                        acc[f, 1] += fac * sy
+                        acc[f, 2] += fac * sz
+                        if see_strain:
+                            strain_scatter(st, si, f_s, strain_products(ux, uy, uz, sx, sy, sz))
+                    wall_acc[f, 0] += fac * sx
+                    wall_acc[f, 1] += fac * sy
+                    wall_acc[f, 2] += fac * sz
+                    if shifting:
+                        grad[si, 0] += vol_w * dw_r * sx
+                        grad[si, 1] += vol_w * dw_r * sy
+                        grad[si, 2] += vol_w * dw_r * sz
+                        grad[si, 3] -= vol_w * dw_r * r2
+                    continue
+                # two fluid particles: what is the same from both sides once (r_ba = -r_ab,
+                # u_ba = -u_ab exactly), then each side's terms
+                ux = v[a, 0] - v[j, 0]
+                uy = v[a, 1] - v[j, 1]
+                uz = v[a, 2] - v[j, 2]
+                udotr = ux * rx + uy * ry + uz * rz
+                div = udotr * dw_r
+                force = (pair_viscosity(visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2,
+                                        dw_r) - pair_pressure(pa_rho2, pb_rho2, dw_r))
+                if ddt != DDT_NONE:
+                    k_ddt = diffusion_factor(ddt_coeff, r2, eta2, dw_r)
+                    gdotr = gx * rx + gy * ry + gz * rz
+                if own:
+                    if renorm:
+                        cx, cy, cz = corrected(corr, ia, rx, ry, rz, renorm)
+                        dr += divergence_term(mb, ux, uy, uz, cx, cy, cz, dw_r)
+                    else:
+                        dr += mb * div
+                    if ddt != DDT_NONE:
+                        dr += vb * density_difference(ddt, rho_a, rho_b, gdotr, rho0, b,
+                                                      gamma) * k_ddt
+                    fac = mb * force
+                    ax += fac * rx
+                    ay += fac * ry
+                    az += fac * rz
                     if strain:
-                        # the strain rate sees the same neighbours (walls but with the wall
-                        # function) and velocities; -ux = u_b - u_a exactly
-                        st = strain_add(st, vb * dwv / r, -ux, -uy, -uz, rx, ry, rz)
-                    udotr = ux * rx + uy * ry + uz * rz
-                    fac += viscous_factor(mb, visc_coeff, nu_a, nu0 + nu_t[j], rho_a, rho_b,
-                                          udotr, r2, eta2, dw_r)
-                ax += fac * rx
-                ay += fac * ry
-                az += fac * rz
-                if wall_b:
-                    wf0 += fac * rx
-                    wf1 += fac * ry
-                    wf2 += fac * rz
-                gc0 += vb * dw_r * rx
-                gc1 += vb * dw_r * ry
-                gc2 += vb * dw_r * rz
-                divr -= vb * dw_r * r2
-        if wall_law and r_wall < 1e30:
-            sampled = False
-            if wall_sample > 0.0:
-                # the seed's point M, wall_sample further from the wall (wall_function.py)
-                axis, side = normal_axis(gp0, gp1, gp2)
-                if axis != slab_axis:
-                    us0, us1, us2, sampled = sampled_velocity(rows, cells, dim, a, axis, side,
-                                                              wall_sample, h, kern, sig)
-            if sampled:
-                y_m = wall_distance(r_wall, 0.5 * dx) + wall_sample
-                fx, fy, fz = sampled_shear(us0, us1, us2, axis,
-                                           math.sqrt(gp0 * gp0 + gp1 * gp1 + gp2 * gp2), y_m, nu0)
-            else:
-                fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2, r_wall,
-                                        0.5 * dx, nu0)
-            nx, ny, nz = normal_part(wv0, wv1, wv2, gp0, gp1, gp2)
-            ax += fx + nx
-            ay += fy + ny
-            az += fz + nz
-            wf0 += fx + nx
-            wf1 += fy + ny
-            wf2 += fz + nz
-        wall_acc[a, 0] = wf0
-        wall_acc[a, 1] = wf1
-        wall_acc[a, 2] = wf2
+                        s_a = strain_add(s_a, vb * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
+                    if shifting:
+                        grad[sa, 0] += vb * dw_r * rx
+                        grad[sa, 1] += vb * dw_r * ry
+                        grad[sa, 2] += vb * dw_r * rz
+                        grad[sa, 3] -= vb * dw_r * r2
+                if other:
+                    if renorm:
+                        cx, cy, cz = corrected(corr, ib, -rx, -ry, -rz, renorm)
+                        drho[j] += divergence_term(ma, -ux, -uy, -uz, cx, cy, cz, dw_r)
+                    else:
+                        drho[j] += ma * div
+                    if ddt != DDT_NONE:
+                        drho[j] += va * density_difference(ddt, rho_b, rho_a, -gdotr, rho0, b,
+                                                           gamma) * k_ddt
+                    fac_b = ma * force
+                    acc[j, 0] += fac_b * -rx
+                    acc[j, 1] += fac_b * -ry
+                    acc[j, 2] += fac_b * -rz
+                    if strain:
+                        strain_scatter(st, sb, va * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
+                    if shifting:
+                        grad[sb, 0] += va * dw_r * -rx
+                        grad[sb, 1] += va * dw_r * -ry
+                        grad[sb, 2] += va * dw_r * -rz
+                        grad[sb, 3] -= va * dw_r * r2
+        if not own:
+            continue
         acc[a, 0] = ax
         acc[a, 1] = ay
         acc[a, 2] = az
         drho[a] = dr
+        if not fluid_a:
+            continue
         if strain:
-            nu_t_next[a] = smagorinsky(st, dim, length_squared(lc2, x[a, dim - 1], mixing_depth))
-        if shift_a > 0.0 and divr > surface_threshold(dim):
-            speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)
-            coeff = -shift_a * h * speed
-            shift[a, 0] = coeff * gc0
-            shift[a, 1] = coeff * gc1
-            shift[a, 2] = coeff * gc2
-        else:
+            for q in range(15):
+                st[sa, q] = s_a[q]
+        if owned[a]:
+            # what needs all of the row's pairs: the wall function's stress, nu_T of the strain
+            # sums, the shifting rate
+            if wall_law and wsum[sa, 3] < 1e30:
+                gp0 = wsum[sa, 0]
+                gp1 = wsum[sa, 1]
+                gp2 = wsum[sa, 2]
+                sampled = False
+                if wall_sample > 0.0:
+                    # the seed's point M, wall_sample further from the wall (wall_function.py)
+                    axis, side = normal_axis(gp0, gp1, gp2)
+                    if axis != model.slab_axis:
+                        us0, us1, us2, sampled = sampled_velocity(rows, cells, dim, a, axis,
+                                                                  side, wall_sample, h, kern,
+                                                                  sig)
+                if sampled:
+                    y_m = wall_distance(wsum[sa, 3], 0.5 * dx) + wall_sample
+                    fx, fy, fz = sampled_shear(us0, us1, us2, axis,
+                                               math.sqrt(gp0 * gp0 + gp1 * gp1 + gp2 * gp2),
+                                               y_m, nu0)
+                else:
+                    fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2,
+                                            wsum[sa, 3], 0.5 * dx, nu0)
+                nx, ny, nz = normal_part(wsum[sa, 4], wsum[sa, 5], wsum[sa, 6], gp0, gp1, gp2)
+                acc[a, 0] += fx + nx
+                acc[a, 1] += fy + ny
+                acc[a, 2] += fz + nz
+                wall_acc[a, 0] += fx + nx
+                wall_acc[a, 1] += fy + ny
+                wall_acc[a, 2] += fz + nz
+            if strain:
+                nu_t_next[a] = smagorinsky(strain_row(st, sa), dim,
+                                           length_squared(lc2, x[a, dim - 1], mixing_depth))
+            if shifting and grad[sa, 3] > surface_threshold(dim):
+                speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)
+                coeff = -shift_a * h * speed
+                shift[a, 0] = coeff * grad[sa, 0]
+                shift[a, 1] = coeff * grad[sa, 1]
+                shift[a, 2] = coeff * grad[sa, 2]
+            else:
+                shift[a, 0] = 0.0
+                shift[a, 1] = 0.0
+                shift[a, 2] = 0.0
+        # the slot is free for the fluid row a window after this one
+        if strain:
+            for q in range(15):
+                st[sa, q] = 0.0
+        if shifting:
+            for q in range(4):
+                grad[sa, q] = 0.0
+        if wall_law:
+            for q in range(7):
+                wsum[sa, q] = 0.0
+            wsum[sa, 3] = 1e30
+    for a in range(lo, hi):
+        if owned[a] and kind[a] != FLUID:
+            if strain:
+                nu_t_next[a] = 0.0
             shift[a, 0] = 0.0
             shift[a, 1] = 0.0
             shift[a, 2] = 0.0

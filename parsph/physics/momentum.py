@@ -30,13 +30,26 @@ def still_pressure(z, depth, rho0, g_up):
 
 
 @nb.njit(cache=True, inline="always")
+def pair_pressure(pa_rho2, pb_rho2, dw_r):
+    """(p_a/rho_a^2 + p_b/rho_b^2) W'(r) / r, the same from both particles of a pair."""
+    return (pa_rho2 + pb_rho2) * dw_r
+
+
+@nb.njit(cache=True, inline="always")
 def pressure_factor(mb, pa_rho2, pb_rho2, dw_r):
     """Factor of r_ab in - m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a W_ab."""
-    return -mb * (pa_rho2 + pb_rho2) * dw_r
+    return -mb * pair_pressure(pa_rho2, pb_rho2, dw_r)
+
+
+@nb.njit(cache=True, inline="always")
+def pair_viscosity(visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2, dw_r):
+    """2(d+2) (nu_a+nu_b)/(rho_a+rho_b) (u_ab.r_ab)/(r^2+eta^2) W'(r) / r, the same from both
+    particles of a pair; visc_coeff = 2(d+2)."""
+    return visc_coeff * (nu_a + nu_b) / (rho_a + rho_b) * udotr / (r2 + eta2) * dw_r
 
 
 @nb.njit(cache=True, inline="always")
 def viscous_factor(mb, visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2, dw_r):
     """Factor of r_ab in m_b 2(d+2) (nu_a+nu_b)/(rho_a+rho_b) (u_ab.r_ab)/(r^2+eta^2) grad_a W_ab;
     visc_coeff = 2(d+2)."""
-    return mb * visc_coeff * (nu_a + nu_b) / (rho_a + rho_b) * udotr / (r2 + eta2) * dw_r
+    return mb * pair_viscosity(visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2, dw_r)

@@ -12,6 +12,15 @@ cost. Records are made by the scheduler (parsph.simulation) once per evaluation:
   other body force, the boundary and wall-law modes, the floor on the wall pressure).
 - Carried: the rates of the last evaluation that the particles carry into the drift and the
   correction (parsph.integrator): du/dt (m/s^2), drho/dt (kg/m^3/s), the shifting rate (m/s).
+- Sums: what a fluid row of the force pass collects from both sides of its pairs
+  (physics.forces.pair_sums): fluid_before[r], the fluid rows before row r (a fluid row's
+  index); the bands of rows (band t is rows bounds[t] to bounds[t + 1], its walk starts at
+  row starts[t]); for each band a ring of `window` rows (a power of two; band t's fluid
+  row with index i in row t * window + i % window) of the 15 strain-rate sums
+  (turbulence.strain_add), the shifting gradient and sum of r . grad W, the wall
+  function's grad psi, nearest wall distance and wall viscous force; and the
+  renormalisation matrix (6 components) of every fluid row. An option that is off has no
+  rows.
 - Rates: the arrays the force pass writes: du/dt (m/s^2), drho/dt (kg/m^3/s), the shifting
   rate (m/s), with the strain rate taken in the force pass nu_T for the next evaluation
   (m^2/s), and the acceleration by the walls (m/s^2).
@@ -41,6 +50,7 @@ Model = namedtuple("Model", [
 ])
 Rates = namedtuple("Rates", "acc drho shift nu_t wall")
 Carried = namedtuple("Carried", "acc drho shift")
+Sums = namedtuple("Sums", "fluid_before bounds starts window strain grad wall corr")
 
 
 def rows_of(ps):

@@ -46,17 +46,52 @@ def strain_norm(g00, g01, g02, g10, g11, g12, g20, g21, g22):
 
 
 @nb.njit(cache=True, inline="always")
-def strain_add(s, f, du0, du1, du2, rx, ry, rz):
+def strain_products(ux, uy, uz, rx, ry, rz):
+    """u_i r_j (row by row) and r_i r_j (i <= j) of a pair, u = u_a - u_b and r = r_ab: the
+    same from both particles (u and r both negated), so a pair makes them once."""
+    return (ux * rx, ux * ry, ux * rz, uy * rx, uy * ry, uy * rz, uz * rx, uz * ry, uz * rz,
+            rx * rx, rx * ry, rx * rz, ry * ry, ry * rz, rz * rz)
+
+
+@nb.njit(cache=True, inline="always")
+def strain_add(s, f, q):
     """The sums s = (G_00 .. G_22 row by row, M_00, M_01, M_02, M_11, M_12, M_22) plus one
-    neighbour's terms: G_ij += (u_b - u_a)_i f r_j, M_ij -= f r_i r_j, f = V_b dW/dr / r."""
-    return (s[0] + du0 * f * rx, s[1] + du0 * f * ry, s[2] + du0 * f * rz,
-            s[3] + du1 * f * rx, s[4] + du1 * f * ry, s[5] + du1 * f * rz,
-            s[6] + du2 * f * rx, s[7] + du2 * f * ry, s[8] + du2 * f * rz,
-            s[9] - f * rx * rx, s[10] - f * rx * ry, s[11] - f * rx * rz,
-            s[12] - f * ry * ry, s[13] - f * ry * rz, s[14] - f * rz * rz)
+    neighbour's terms: G_ij += (u_b - u_a)_i f r_j, M_ij -= f r_i r_j, f = V_b W'(r) / r,
+    from the pair's strain_products q (both are -f q)."""
+    return (s[0] - f * q[0], s[1] - f * q[1], s[2] - f * q[2], s[3] - f * q[3],
+            s[4] - f * q[4], s[5] - f * q[5], s[6] - f * q[6], s[7] - f * q[7],
+            s[8] - f * q[8], s[9] - f * q[9], s[10] - f * q[10], s[11] - f * q[11],
+            s[12] - f * q[12], s[13] - f * q[13], s[14] - f * q[14])
 
 
 STRAIN_ZERO = (0.0,) * 15
+
+
+@nb.njit(cache=True, inline="always")
+def strain_scatter(st, i, f, q):
+    """strain_add on row i of the sums st (n, 15), in place, with the same arithmetic."""
+    st[i, 0] = st[i, 0] - f * q[0]
+    st[i, 1] = st[i, 1] - f * q[1]
+    st[i, 2] = st[i, 2] - f * q[2]
+    st[i, 3] = st[i, 3] - f * q[3]
+    st[i, 4] = st[i, 4] - f * q[4]
+    st[i, 5] = st[i, 5] - f * q[5]
+    st[i, 6] = st[i, 6] - f * q[6]
+    st[i, 7] = st[i, 7] - f * q[7]
+    st[i, 8] = st[i, 8] - f * q[8]
+    st[i, 9] = st[i, 9] - f * q[9]
+    st[i, 10] = st[i, 10] - f * q[10]
+    st[i, 11] = st[i, 11] - f * q[11]
+    st[i, 12] = st[i, 12] - f * q[12]
+    st[i, 13] = st[i, 13] - f * q[13]
+    st[i, 14] = st[i, 14] - f * q[14]
+
+
+@nb.njit(cache=True, inline="always")
+def strain_row(st, i):
+    """Row i of the sums st (n, 15) as the tuple smagorinsky takes."""
+    return (st[i, 0], st[i, 1], st[i, 2], st[i, 3], st[i, 4], st[i, 5], st[i, 6], st[i, 7],
+            st[i, 8], st[i, 9], st[i, 10], st[i, 11], st[i, 12], st[i, 13], st[i, 14])
 
 
 @nb.njit(cache=True, inline="always")
@@ -121,8 +156,9 @@ def eddy_viscosity_pass(rows, cells, model, nu_t):
                 if skip_walls and kind[b] == WALL:
                     continue
                 r = math.sqrt(r2)
-                f = mass[b] / rho[b] * dw(r, h, model.kern, model.sig) / r
+                f = mass[b] / rho[b] * (dw(r, h, model.kern, model.sig) / r)
                 ubx, uby, ubz = seen_velocity(v, vw, b, model.adami and kind[b] == WALL)
-                s = strain_add(s, f, ubx - v[a, 0], uby - v[a, 1], ubz - v[a, 2], rx, ry, rz)
+                s = strain_add(s, f, strain_products(v[a, 0] - ubx, v[a, 1] - uby,
+                                                     v[a, 2] - ubz, rx, ry, rz))
         lc2_a = length_squared(lc2, x[a, model.dim - 1], model.mixing_depth)
         nu_t[a] = smagorinsky(s, model.dim, lc2_a)

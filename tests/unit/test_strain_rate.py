@@ -6,7 +6,7 @@ import numpy as np
 
 from parsph import api
 from parsph.particles import FLUID
-from parsph.physics.forces import force_pass
+from parsph.physics.forces import force_evaluation
 from parsph.physics.records import Rates, cells_of, rows_of
 from parsph.physics.turbulence import eddy_viscosity_pass
 
@@ -21,7 +21,7 @@ def test_force_pass_strain_equals_its_own_sweep(tmp_path):
     rates = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), np.zeros((len(ps), 3)),
                   np.full(len(ps), np.nan), np.zeros((len(ps), 3)))
     cells = cells_of(sim.cells, sim.grid)
-    force_pass(rows_of(ps), cells, model._replace(strain_in_pass=True), rates)
+    force_evaluation(rows_of(ps), cells, model._replace(strain_in_pass=True), rates)
     fluid = ps.owned & (ps.kind == FLUID)
     print(f"nu_T over {fluid.sum()} fluid rows: max {own[fluid].max():.3e} m^2/s, "
           f"{np.count_nonzero(own[fluid] > 0)} non-zero")
@@ -31,14 +31,14 @@ def test_force_pass_strain_equals_its_own_sweep(tmp_path):
     # the rest of the force pass does not depend on where the strain rate is taken
     plain = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), np.zeros((len(ps), 3)), ps.nu_t,
                   np.zeros((len(ps), 3)))
-    force_pass(rows_of(ps), cells_of(sim.cells, sim.grid), model, plain)
+    force_evaluation(rows_of(ps), cells_of(sim.cells, sim.grid), model, plain)
     assert np.array_equal(plain.acc[ps.owned], rates.acc[ps.owned])
     assert np.array_equal(plain.drho[ps.owned], rates.drho[ps.owned])
     # with the bed mixing length (turbulence.py) over the lowest 0.3 m as well
     mixed = model._replace(mixing_depth=0.3)
     smagorinsky = own.copy()
     eddy_viscosity_pass(rows_of(ps), cells, mixed, own)
-    force_pass(rows_of(ps), cells, mixed._replace(strain_in_pass=True), rates)
+    force_evaluation(rows_of(ps), cells, mixed._replace(strain_in_pass=True), rates)
     assert np.array_equal(rates.nu_t[ps.owned], own[ps.owned])
     # the same strain rates, a length never shorter than Cs h
     assert np.all(own[fluid] >= smagorinsky[fluid])

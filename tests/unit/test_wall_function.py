@@ -13,7 +13,7 @@ from parsph.parallel.decomposition import Slabs
 from parsph.parallel.halo import Halo
 from parsph.particles import FLUID, WALL, Particles
 from parsph.physics.continuity import DDT_NONE
-from parsph.physics.forces import force_pass
+from parsph.physics.forces import force_evaluation
 from parsph.physics.records import Model, Rates, cells_of, rows_of
 from parsph.physics.wall_function import (
     C_LOG,
@@ -83,7 +83,7 @@ def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_ax
                   shift_u=0.0, renorm=False, cs=0.0, strain_in_pass=False,
                   mixing_depth=0.0, still_depth=0.0)
     wall = np.zeros((len(rows), 3))
-    force_pass(rows_of(rows), cells_of(cells, grid), model, Rates(acc, drho, shift, rows.nu_t, wall))
+    force_evaluation(rows_of(rows), cells_of(cells, grid), model, Rates(acc, drho, shift, rows.nu_t, wall))
     # p = 0, g = 0 and a uniform stream: the walls' shear is the only force, and the force
     # pass reports it as the walls' force (the statistics' wall stress)
     fluid = rows.owned & (rows.kind == FLUID)
