@@ -15,46 +15,63 @@ from .records import Sums
 
 
 @nb.njit(cache=True, parallel=True)
-def row_extent(cell, ranges, kind, fluid_before, work, first, last):
-    """For every row a of the force pass: work[a], its candidate neighbours (only the fluid
-    ones for a wall row), what the bands are balanced by (each pair counts for both of its
-    rows, as a pair across two bands is half computed in each); first[a], the first row
-    that can be its neighbour; last[a], the fluid index after its last possible neighbour."""
+def row_work(cell, ranges, kind, fluid_before, work):
+    """work[a]: the candidate neighbours of row a in the force pass (only the fluid ones for
+    a wall row), what the bands are balanced by: each pair counts for both of its rows, as
+    a pair across two bands is half computed in each."""
     for a in nb.prange(cell.shape[0]):
         c = cell[a]
         m = 0
-        lo = a
-        hi = 0
         for k in range(9):
             j0 = ranges[c, k, 0]
             j1 = ranges[c, k, 1]
             if j1 > j0:
                 m += j1 - j0 if kind[a] == FLUID else fluid_before[j1] - fluid_before[j0]
-                lo = min(lo, j0)
-                hi = max(hi, fluid_before[j1])
         work[a] = m
-        first[a] = lo
-        last[a] = hi
+
+
+@nb.njit(cache=True)
+def band_reach(cell, ranges, fluid_before, bounds, starts):
+    """starts[t]: the first row that can be a neighbour of a row of band t (the band's walk
+    begins there); returns how many fluid rows can hold unfinished sums at once in a walk:
+    at row a, those from a to the furthest later neighbour of any row up to a (a row's sums
+    are complete once the walk passes it)."""
+    n = cell.shape[0]
+    t = bounds.shape[0] - 2
+    earliest = n
+    for a in range(n - 1, -1, -1):
+        for k in range(9):
+            if ranges[cell[a], k, 1] > ranges[cell[a], k, 0]:
+                earliest = min(earliest, ranges[cell[a], k, 0])
+        while t >= 0 and bounds[t] >= a:
+            starts[t] = min(earliest, bounds[t])
+            t -= 1
+    while t >= 0:
+        starts[t] = 0
+        t -= 1
+    furthest = 0
+    window = 1
+    for a in range(n):
+        for k in range(9):
+            furthest = max(furthest, fluid_before[ranges[cell[a], k, 1]])
+        window = max(window, furthest - fluid_before[a] + 1)
+    return window
 
 
 def pair_sums(model, cells, kind, fluid_before, bands=1):
     """The Sums record (records.py) of a force pass in `bands` bands of rows (about equal
-    work, row_extent; a thread each): the sums a fluid row collects from both sides of its
-    pairs, in a ring for each band of at least the fluid rows that can hold unfinished sums
-    at once (at row a, those from a to the furthest later neighbour of any row up to a: a
-    row's sums are complete once the walk passes it), and the renormalisation matrix of
-    every fluid row; an option that is off has no rows."""
+    work, row_work; a thread each): the sums a fluid row collects from both sides of its
+    pairs, in a ring for each band of at least band_reach's rows, and the renormalisation
+    matrix of every fluid row; an option that is off has no rows."""
     n = len(kind)
     nf = int(fluid_before[-1])
-    work, first, last = (np.empty(n, dtype=np.int64) for _ in range(3))
-    row_extent(cells.cell, cells.ranges, kind, fluid_before, work, first, last)
-    total = np.cumsum(work)
-    bounds = np.searchsorted(total, np.arange(bands + 1) * (int(total[-1]) if n else 0) // bands)
+    work = np.empty(n, dtype=np.int64)
+    row_work(cells.cell, cells.ranges, kind, fluid_before, work)
+    np.cumsum(work, out=work)
+    bounds = np.searchsorted(work, np.arange(bands + 1) * (int(work[-1]) if n else 0) // bands)
     bounds[0], bounds[-1] = 0, n
-    # a band's walk starts at the first row that can be a neighbour of one of its rows
-    earliest = np.append(np.minimum.accumulate(first[::-1])[::-1], n)
-    starts = np.minimum(earliest[bounds[:-1]], bounds[:-1])
-    window = int(np.max(np.maximum.accumulate(last) - fluid_before[:-1], initial=0)) + 1
+    starts = np.empty(bands, dtype=np.int64)
+    window = band_reach(cells.cell, cells.ranges, fluid_before, bounds, starts)
     # a power of two, so that a row's slot is its index's low bits (no division per pair)
     window = 1 << (window - 1).bit_length()
     ring = np.zeros((bands * window, 26))
