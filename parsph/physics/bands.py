@@ -40,7 +40,8 @@ def band_reach(cell, ranges, fluid_before, bounds, starts):
     t = bounds.shape[0] - 2
     earliest = n
     for a in range(n - 1, -1, -1):
-        for k in range(9):
+        # the rows of a cell are consecutive and share its ranges: once a cell
+        for k in range(9 if a == n - 1 or cell[a] != cell[a + 1] else 0):
             if ranges[cell[a], k, 1] > ranges[cell[a], k, 0]:
                 earliest = min(earliest, ranges[cell[a], k, 0])
         while t >= 0 and bounds[t] >= a:
@@ -52,7 +53,7 @@ def band_reach(cell, ranges, fluid_before, bounds, starts):
     furthest = 0
     window = 1
     for a in range(n):
-        for k in range(9):
+        for k in range(9 if a == 0 or cell[a] != cell[a - 1] else 0):
             furthest = max(furthest, fluid_before[ranges[cell[a], k, 1]])
         window = max(window, furthest - fluid_before[a] + 1)
     return window
