@@ -92,6 +92,16 @@ def force_evaluation(rows, cells, model, rates, fluid_before=None, bands=None):
 
 
 @nb.njit(cache=True, inline="always")
+def row_state(rows, a, model, g_up):
+    """What the pair terms take of row a: rho (kg/m^3), m (kg), V = m/rho (m^3),
+    (p - p_s)/rho^2 with p_s the still water's pressure (m^5/(kg s^2)), nu_0 + nu_T (m^2/s)."""
+    rho_a = rows.rho[a]
+    m = rows.mass[a]
+    p = rows.p[a] - still_pressure(rows.x[a, model.dim - 1], model.still_depth, model.rho0, g_up)
+    return rho_a, m, m / rho_a, p / (rho_a * rho_a), model.nu0 + rows.nu_t[a]
+
+
+@nb.njit(cache=True, inline="always")
 def corrected(corr, i, rx, ry, rz, renorm):
     """L r of the fluid row with index i in the sums (renormalised continuity), else r."""
     if not renorm:
@@ -126,9 +136,7 @@ def band_pass(rows, cells, model, rates, sums, t):
     v = rows.v
     vw = rows.vw
     rho = rows.rho
-    p = rows.p
     mass = rows.mass
-    nu_t = rows.nu_t
     kind = rows.kind
     owned = rows.owned
     cell = cells.cell
@@ -226,12 +234,7 @@ def band_pass(rows, cells, model, rates, sums, t):
                 continue
         ia = fluid_before[a]
         sa = base + (ia & mask)  # the row's slot in the band's rings
-        rho_a = rho[a]
-        ma = mass[a]
-        va = ma / rho_a
-        pa = p[a] - still_pressure(x[a, dim - 1], still_depth, rho0, g_up)
-        pa_rho2 = pa / (rho_a * rho_a)
-        nu_a = nu0 + nu_t[a]
+        rho_a, ma, va, pa_rho2, nu_a = row_state(rows, a, model, g_up)
         # row a's sums so far (from the rows before it), carried on in registers
         ax = acc[a, 0] if own else 0.0
         ay = acc[a, 1] if own else 0.0
@@ -253,12 +256,7 @@ def band_pass(rows, cells, model, rates, sums, t):
                 dw_r = dwv / r
                 ib = fluid_before[j]
                 sb = base + (ib & mask)
-                mb = mass[j]
-                rho_b = rho[j]
-                vb = mb / rho_b
-                pb = p[j] - still_pressure(x[j, dim - 1], still_depth, rho0, g_up)
-                pb_rho2 = pb / (rho_b * rho_b)
-                nu_b = nu0 + nu_t[j]
+                rho_b, mb, vb, pb_rho2, nu_b = row_state(rows, j, model, g_up)
                 if not (fluid_a and fluid_b):
                     # a fluid row f and a wall row w, r = x_f - x_w: the fluid's terms (the
                     # wall's too with dynamic boundaries)
