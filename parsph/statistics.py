@@ -218,4 +218,3 @@ class Averager:
         scalars = {"samples": self.samples, "window": list(self.window), "wall_stress": stress,
                    "u_tau": float(np.sqrt(stress)) if stress >= 0 else np.nan}
         return out, scalars
-

@@ -40,7 +40,7 @@ def band_reach(cell, ranges, fluid_before, bounds, starts):
     t = bounds.shape[0] - 2
     earliest = n
     for a in range(n - 1, -1, -1):
-        # the rows of a cell are consecutive and share its ranges: once a cell
+        # the rows of a cell are consecutive and share its ranges: read them once a cell
         for k in range(9 if a == n - 1 or cell[a] != cell[a + 1] else 0):
             if ranges[cell[a], k, 1] > ranges[cell[a], k, 0]:
                 earliest = min(earliest, ranges[cell[a], k, 0])

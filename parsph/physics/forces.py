@@ -59,7 +59,7 @@ from .momentum import (
     viscous_factor,
 )
 from .bands import pair_sums
-from .shifting import surface_threshold
+from .shifting import gradient_add, surface_threshold
 from .turbulence import (
     STRAIN_ZERO,
     length_squared,
@@ -326,10 +326,7 @@ def band_pass(rows, cells, model, rates, sums, t):
                     wall_acc[f, 1] += fac * sy
                     wall_acc[f, 2] += fac * sz
                     if shifting:
-                        grad[si, 0] += vol_w * dw_r * sx
-                        grad[si, 1] += vol_w * dw_r * sy
-                        grad[si, 2] += vol_w * dw_r * sz
-                        grad[si, 3] -= vol_w * dw_r * r2
+                        gradient_add(grad, si, vol_w * dw_r, sx, sy, sz, r2)
                     continue
                 # two fluid particles: what is the same from both sides once (r_ba = -r_ab,
                 # u_ba = -u_ab exactly), then each side's terms
@@ -359,10 +356,7 @@ def band_pass(rows, cells, model, rates, sums, t):
                     if strain:
                         s_a = strain_add(s_a, vb * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
                     if shifting:
-                        grad[sa, 0] += vb * dw_r * rx
-                        grad[sa, 1] += vb * dw_r * ry
-                        grad[sa, 2] += vb * dw_r * rz
-                        grad[sa, 3] -= vb * dw_r * r2
+                        gradient_add(grad, sa, vb * dw_r, rx, ry, rz, r2)
                 if other:
                     if renorm:
                         cx, cy, cz = corrected(corr, ib, -rx, -ry, -rz, renorm)
@@ -379,10 +373,7 @@ def band_pass(rows, cells, model, rates, sums, t):
                     if strain:
                         strain_scatter(st, sb, va * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
                     if shifting:
-                        grad[sb, 0] += va * dw_r * -rx
-                        grad[sb, 1] += va * dw_r * -ry
-                        grad[sb, 2] += va * dw_r * -rz
-                        grad[sb, 3] -= va * dw_r * r2
+                        gradient_add(grad, sb, va * dw_r, -rx, -ry, -rz, r2)
         if not own:
             continue
         acc[a, 0] = ax
@@ -391,9 +382,6 @@ def band_pass(rows, cells, model, rates, sums, t):
         drho[a] = dr
         if not fluid_a:
             continue
-        if strain:
-            for q in range(15):
-                st[sa, q] = s_a[q]
         if owned[a]:
             # what needs all of the row's pairs: the wall function's stress, nu_T of the strain
             # sums, the shifting rate
@@ -425,7 +413,7 @@ def band_pass(rows, cells, model, rates, sums, t):
                 wall_acc[a, 1] += fy + ny
                 wall_acc[a, 2] += fz + nz
             if strain:
-                nu_t_next[a] = smagorinsky(strain_row(st, sa), dim,
+                nu_t_next[a] = smagorinsky(s_a, dim,
                                            length_squared(lc2, x[a, dim - 1], mixing_depth))
             if shifting and grad[sa, 3] > surface_threshold(dim):
                 speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)

@@ -13,7 +13,7 @@ cost. Records are made by the scheduler (parsph.simulation) once per evaluation:
 - Carried: the rates of the last evaluation that the particles carry into the drift and the
   correction (parsph.integrator): du/dt (m/s^2), drho/dt (kg/m^3/s), the shifting rate (m/s).
 - Sums: what a fluid row of the force pass collects from both sides of its pairs
-  (physics.forces.pair_sums): fluid_before[r], the fluid rows before row r (a fluid row's
+  (physics.bands.pair_sums): fluid_before[r], the fluid rows before row r (a fluid row's
   index); the bands of rows (band t is rows bounds[t] to bounds[t + 1], its walk starts at
   row starts[t]); for each band a ring of `window` rows (a power of two; band t's fluid
   row with index i in row t * window + i % window) of the 15 strain-rate sums

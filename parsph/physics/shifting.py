@@ -20,3 +20,13 @@ import numba as nb
 @nb.njit(cache=True, inline="always")
 def surface_threshold(dim):
     return 1.5 if dim == 2 else 2.75
+
+
+@nb.njit(cache=True, inline="always")
+def gradient_add(g, i, f, rx, ry, rz, r2):
+    """One neighbour's terms on row i of the sums g (grad C, then the sum of
+    r_ab . grad_a W_ab): f = V_b W'(r) / r."""
+    g[i, 0] += f * rx
+    g[i, 1] += f * ry
+    g[i, 2] += f * rz
+    g[i, 3] -= f * r2

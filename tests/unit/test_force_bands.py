@@ -45,7 +45,7 @@ def test_same_bits_on_any_number_of_bands(tmp_path, case, params, steps):
     for bands, rates in got.items():
         for name in Rates._fields:
             assert np.array_equal(getattr(rates, name)[o], getattr(one, name)[o]), (bands, name)
-    # the bands: contiguous, about equal work, each walk starting before its band
+    # the bands: contiguous, none empty, each walk starting at or before its band
     sums = pair_sums(model, cells, ps.kind, fluid_prefix(ps.kind), 3)
     assert sums.bounds[0] == 0 and sums.bounds[-1] == len(ps)
     assert np.all(np.diff(sums.bounds) > 0) and np.all(sums.starts <= sums.bounds[:-1])
