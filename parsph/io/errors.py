@@ -26,15 +26,27 @@ def reason(exc):
     return text
 
 
+METADATA = 64 * 1024  # bytes: HDF5's superblock, object headers and B-trees of an output
+
+
 def os_reason(path, offset):
-    """Why the operating system refuses to write `path` at byte `offset`: HDF5's MPI-IO
-    layer reports only "file write failed", so a failed write is asked again with one byte
-    (the file is a temporary or an output about to be discarded). None when it succeeds."""
+    """Why the operating system refuses to write `path` up to byte `offset`: HDF5's MPI-IO
+    layer reports only "file write failed". A file system without room for the bytes still
+    missing (offset less what the file holds, plus METADATA for HDF5's own) is a full disk;
+    otherwise the failed write is
+    asked again with one byte at the end (the file is a temporary or an output about to be
+    discarded), which a file-size limit refuses. None when neither refuses.
+    The free-space check comes first because a full disk may still have a few blocks left
+    after the failed write, where the one-byte probe would succeed."""
     try:
         fd = os.open(path, os.O_WRONLY)
     except OSError as e:
         return e.strerror
     try:
+        held = os.fstat(fd).st_blocks * 512
+        fs = os.fstatvfs(fd)
+        if fs.f_bavail * fs.f_frsize < int(offset) - held + METADATA:
+            return os.strerror(errno.ENOSPC)
         os.pwrite(fd, b"\0", max(0, int(offset)))
     except OSError as e:
         return e.strerror
