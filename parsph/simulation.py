@@ -158,7 +158,7 @@ class Simulation:
         neighbour. `work`: see load. Returns the rows this rank owns afterwards."""
         t0 = time.perf_counter()
         axis = self.slab_axis
-        cols = self.grid.coords(owned.x)[:, axis]
+        cols = self.grid.coord(owned.x, axis)
         self._move_faces(column_histogram(self.comm, cols, int(self.grid.shape[axis]),
                                           self.load(owned, work)))
         owned = self.halo.migrate(owned, multihop=True)
@@ -174,7 +174,7 @@ class Simulation:
         local = np.zeros(int(self.grid.shape[axis]))
         for c in range(self.slabs.lo, self.slabs.hi):
             init = self.case.particles(Region(self.grid, axis, c, c + 1))
-            here = self.grid.coords(init.x)[:, axis] == c
+            here = self.grid.coord(init.x, axis) == c
             local[c] = float(np.sum(weigh(init.kind[here])))
         return self.comm.sum(local)
 
@@ -199,7 +199,7 @@ class Simulation:
         self._startup_faces()
         region = Region(self.grid, self.slab_axis, self.slabs.lo, self.slabs.hi)
         init = self.case.particles(region)
-        mine = self.slabs.owner(self.grid.coords(init.x)[:, self.slab_axis]) == self.comm.rank
+        mine = self.slabs.owner(self.grid.coord(init.x, self.slab_axis)) == self.comm.rank
         owned = Particles(int(mine.sum()), id=init.id[mine], kind=init.kind[mine],
                           x=init.x[mine], v=init.v[mine], rho=init.rho[mine],
                           mass=init.mass[mine])
@@ -347,14 +347,20 @@ class Simulation:
         non-periodic axis) are removed, counted and logged; anything else outside fails the
         run. Returns the rows kept."""
         x = owned.x
-        finite = np.all(np.isfinite(x), axis=1)
-        outside = np.zeros(len(owned), dtype=bool)
-        for ax in range(self.phys.dim):
-            if not self.periodic[ax]:
+        walled = [ax for ax in range(self.phys.dim) if not self.periodic[ax]]
+        # the row masks only when a row may be out (almost never): whole-array tests first,
+        # as a per-row reduction over the (n, 3) array costs 15 times more
+        if len(x) and (not np.isfinite(x).all() or any(
+                x[:, ax].min() < self.lo[ax] or x[:, ax].max() > self.hi[ax] for ax in walled)):
+            finite = np.all(np.isfinite(x), axis=1)
+            outside = np.zeros(len(owned), dtype=bool)
+            for ax in walled:
                 outside |= (x[:, ax] < self.lo[ax]) | (x[:, ax] > self.hi[ax])
-        leaving = outside & finite & (owned.kind == FLUID) if self.outflow else \
-            np.zeros_like(outside)
-        bad = ~finite | (outside & ~leaving)
+            leaving = outside & finite & (owned.kind == FLUID) if self.outflow else \
+                np.zeros_like(outside)
+            bad = ~finite | (outside & ~leaving)
+        else:
+            leaving = bad = np.zeros(len(x), dtype=bool)
         first = float(owned.id[bad].min()) if bad.any() else math.inf
         # one Allreduce a step: the first bad id and whether any rank has rows leaving
         lost, none_leaving = self.comm.min([first, 0.0 if np.any(leaving) else 1.0])

@@ -91,7 +91,7 @@ class Halo:
         Allreduce of the number still travelling per round, at most P - 1 rounds."""
         me = self.slabs.rank
         while True:
-            owner = self.slabs.owner(self.grid.coords(ps.x)[:, self.slabs.axis])
+            owner = self.slabs.owner(self.grid.coord(ps.x, self.slabs.axis))
             away = owner != me
             if multihop:
                 if self.comm.sum_int([int(np.count_nonzero(away))])[0] == 0:
@@ -124,7 +124,7 @@ class Halo:
         then images)."""
         n = len(ps)
         ax = self.slabs.axis
-        col = self.grid.coords(ps.x)[:, ax]
+        col = self.grid.coord(ps.x, ax)
         self.send_left = np.flatnonzero(col == self.slabs.lo)
         self.send_right = np.flatnonzero(col == self.slabs.hi - 1)
         if self.slabs.left == MPI.PROC_NULL:
@@ -141,7 +141,7 @@ class Halo:
         allrows = Particles.concatenate(parts)
         self.images = []
         for iax in self.image_axes:
-            c = self.grid.coords(allrows.x)[:, iax]
+            c = self.grid.coord(allrows.x, iax)
             last = self.grid.shape[iax] - 1
             low = np.flatnonzero(c == 0)
             high = np.flatnonzero(c == last)
