@@ -20,6 +20,10 @@ study), for the simulation and the experiment where it has the figure:
 - the run-up on the far wall (x = 0) from the snapshots: the height of the 10th highest
   fluid particle within 0.1 m of the wall (spray above it ignored), and how many fluid
   particles stand above z = 1 m there;
+- the density excursion of the fluid from the snapshots: the largest |rho / rho0 - 1| of any
+  particle, its 99.9th percentile and how many particles are above 5 % (the largest is one
+  particle's and moves by several per cent with the last bits of a run; the percentile
+  and the count are the steadier figures for comparing runs);
 - the issue 11 targets, each with its margin.
 
 Gauge names: H1 x = 0.496 (behind the box), H2 0.992, H3 1.488 (nearest the door), H4
@@ -49,6 +53,8 @@ TOP_WINDOW = (0.3, 0.7)  # s: where the box-top sensors are compared
 RUNUP_REACH = 0.1  # m: fluid this close to the far wall counts for its run-up
 RUNUP_RANK = 10  # the run-up is the height of this highest particle there
 RUNUP_HIGH = 1.0  # m: particles above this at the far wall are counted
+DENSITY_HIGH = 0.05  # |rho / rho0 - 1| above which fluid particles are counted
+DENSITY_PERCENTILE = 99.9
 TARGETS = {"H2_rms_m": 0.03, "return_H2_s": 0.1, "P1_smoothed_rel": 0.25, "H3_arrival_s": 0.03}
 
 
@@ -136,6 +142,33 @@ def runup(out_dir):
     return rows
 
 
+def density(out_dir):
+    """[(t, largest |rho/rho0 - 1|, its 99.9th percentile, particles above 5 %)] of the
+    fluid, per snapshot; written to DIR/density.csv and read from it where the snapshots are
+    gone (as runup)."""
+    out_dir = Path(out_dir)
+    rows = []
+    for path in sorted((out_dir / "snapshots").glob("*.h5")):
+        d = load(path)
+        if "density" not in d:
+            continue
+        rho0 = float(d["attrs"]["parameters"]["physics"]["rho0"])
+        e = np.abs(d["density"][d["kind"] == 0] / rho0 - 1.0)
+        if len(e):
+            rows.append([float(d["attrs"]["time"]), float(e.max()),
+                         float(np.percentile(e, DENSITY_PERCENTILE)),
+                         int(np.count_nonzero(e > DENSITY_HIGH))])
+    table = out_dir / "density.csv"
+    if rows:
+        with open(table, "w") as f:
+            f.write("time [s],max_excursion [-],p99.9_excursion [-],above_5pct [-]\n")
+            f.writelines(f"{t!r},{m!r},{q!r},{n}\n" for t, m, q, n in rows)
+    elif table.exists():
+        d = np.atleast_2d(np.loadtxt(table, delimiter=",", skiprows=1))
+        rows = [[float(t), float(m), float(q), int(n)] for t, m, q, n in d]
+    return rows
+
+
 def metrics(sim, exp, t_max=2.0, out_dir=None):
     out = {"t_end": float(sim["t"][-1])}
     upto = min(t_max, sim["t"][-1])
@@ -183,6 +216,12 @@ def metrics(sim, exp, t_max=2.0, out_dir=None):
                                "above_1m_max": max(r[2] for r in rows),
                                "above_1m_first_last_s": [high[0], high[-1]] if high else None,
                                "series": rows}
+        rows = density(out_dir)
+        if rows:
+            k = int(np.argmax([r[1] for r in rows]))
+            out["density"] = {"max_excursion": rows[k][1], "max_time_s": rows[k][0],
+                              "p99_9_excursion_max": max(r[2] for r in rows),
+                              "above_5pct_max": max(r[3] for r in rows), "series": rows}
     out["targets"] = targets(out)
     return out
 
@@ -247,6 +286,12 @@ def table(result):
                               kpa(m[p]["exp_smoothed_min_Pa"]))) for p in SENSORS[4:]]
     rows += [("far-wall run-up (m)",
               lambda m: (m["far_wall"]["runup_max_m"] if "far_wall" in m else None, None))]
+    rows += [(name, lambda m, key=key, scale=scale: (
+        m["density"][key] * scale if "density" in m else None, None))
+        for name, key, scale in (
+            ("largest abs(rho/rho0 - 1), one particle (%)", "max_excursion", 100.0),
+            ("abs(rho/rho0 - 1), 99.9th percentile, largest (%)", "p99_9_excursion_max", 100.0),
+            ("particles above 5 %, most in a snapshot", "above_5pct_max", 1.0))]
     lines = ["| figure | " + " | ".join(labels) + " | experiment |",
              "|---|" + "---|" * (len(labels) + 1)]
     for name, get in rows:

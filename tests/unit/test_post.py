@@ -8,6 +8,7 @@ import numpy as np
 
 from parsph import api
 from parsph import case as case_mod
+from parsph.io import load
 from parsph.post import balance, dam_break, dam_break_2d
 
 
@@ -33,6 +34,16 @@ def test_dam_break_figures_and_metrics(tmp_path):
         assert np.all(dam_break.sensor_reading(sim, p) == 0.0), p
     assert m["P5"]["reading_smoothed_min_Pa"] is None  # the run ends before 0.3 s
     assert m["far_wall"]["runup_max_m"] == 0.0 and m["far_wall"]["above_1m_max"] == 0
+    # the density excursion per snapshot, against the snapshots read directly
+    dens = m["density"]
+    snaps = sorted((out / "snapshots").glob("*.h5"))
+    assert len(dens["series"]) == len(snaps) > 5
+    last = load(snaps[-1])
+    e = np.abs(last["density"][last["kind"] == 0] / 1000.0 - 1.0)
+    t, big, p999, above = dens["series"][-1]
+    assert t == last["attrs"]["time"] and big == e.max() and above == np.sum(e > 0.05)
+    assert 0.0 < p999 <= big < 0.05  # 40 steps of the collapse: within the weak compressibility
+    assert dens["max_excursion"] == max(r[1] for r in dens["series"])
     assert set(m["targets"]) == {"H2_rms_m", "return_H2_s", "P1_smoothed_rel", "H3_arrival_s"}
     assert m["steps"] == 40
     table = (out / "figures_of_merit.md").read_text()
@@ -41,11 +52,12 @@ def test_dam_break_figures_and_metrics(tmp_path):
     # from runup.csv
     kept = tmp_path / "kept"
     kept.mkdir()
-    for name in ("probes.csv", "diagnostics.csv", "runup.csv"):
+    for name in ("probes.csv", "diagnostics.csv", "runup.csv", "density.csv"):
         (kept / name).write_bytes((out / name).read_bytes())
     again = dam_break.figures(kept)["kept"]
-    assert again == {**m, "far_wall": again["far_wall"]}
+    assert again == {**m, "far_wall": again["far_wall"], "density": again["density"]}
     assert again["far_wall"]["series"] == m["far_wall"]["series"]
+    assert again["density"]["series"] == m["density"]["series"]
 
 
 def test_sensor_reading_wet_and_dry():
