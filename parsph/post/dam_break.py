@@ -250,6 +250,8 @@ def targets(m):
 
 
 def _fmt(value, digits=3):
+    if isinstance(value, int):  # a count
+        return str(value)
     return "-" if value is None else f"{value:.{digits}f}"
 
 
@@ -291,7 +293,7 @@ def table(result):
         for name, key, scale in (
             ("largest abs(rho/rho0 - 1), one particle (%)", "max_excursion", 100.0),
             ("abs(rho/rho0 - 1), 99.9th percentile, largest (%)", "p99_9_excursion_max", 100.0),
-            ("particles above 5 %, most in a snapshot", "above_5pct_max", 1.0))]
+            ("particles above 5 %, most in a snapshot", "above_5pct_max", 1))]
     lines = ["| figure | " + " | ".join(labels) + " | experiment |",
              "|---|" + "---|" * (len(labels) + 1)]
     for name, get in rows:
