@@ -204,7 +204,7 @@ class Simulation:
                           x=init.x[mine], v=init.v[mine], rho=init.rho[mine],
                           mass=init.mass[mine])
         del init, mine
-        owned = self._check_positions(owned)
+        owned, _ = self._check_positions(owned)
         self.n_global = int(self.comm.sum_int([len(owned)])[0])
         generated = len(owned)
         owned = self.rebalance(owned)  # moves nothing unless the outflow removed particles
@@ -345,7 +345,7 @@ class Simulation:
         """Collective check of the owned rows after a drift: every position finite and
         inside the domain. With the domain's outflow, fluid rows outside it (along a
         non-periodic axis) are removed, counted and logged; anything else outside fails the
-        run. Returns the rows kept."""
+        run. Returns the rows kept and which of the rows given they are (None: all)."""
         x = owned.x
         walled = [ax for ax in range(self.phys.dim) if not self.periodic[ax]]
         # the row masks only when a row may be out (almost never): whole-array tests first,
@@ -372,14 +372,14 @@ class Simulation:
             raise RunFailed(f"particle {int(lost)} left the domain at step {self.step}, "
                             f"t = {self.t:.6g} s")
         if none_leaving:
-            return owned
+            return owned, None
         gone = int(self.comm.sum_int([int(np.count_nonzero(leaving))])[0])
         self.n_global -= gone
         self.outflow_count += gone
         if self.comm.is_root:
             log.info("outflow: %d fluid particle(s) left the domain at t = %.6g s "
                      "(%d so far)", gone, self.t + self.dt, self.outflow_count)
-        return owned.take(~leaving, STATE)
+        return owned.take(~leaving, STATE), ~leaving
 
     # -- the step ------------------------------------------------------------------------------
 
@@ -397,7 +397,9 @@ class Simulation:
         owned = ps.extract(ps.owned, STATE)
         del ps
         self.halo.wrap(owned.x)
-        owned = self._check_positions(owned)
+        owned, kept = self._check_positions(owned)
+        if kept is not None and work is not None:
+            work = work[kept]  # the rows the outflow removed leave the balance too
         self.timers["integrate"] += time.perf_counter() - t0
         if check:
             load = imbalance(self.comm, float(np.sum(self.load(owned, work))))

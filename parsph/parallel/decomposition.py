@@ -51,7 +51,9 @@ class Slabs:
         row), the same bits on any number of ranks (Comm.ordered_sum): `columns` are the
         rows' global cell columns along the slab axis, all this rank's (owned rows, in
         their sorted order). Returns (ngroups, k)."""
-        values = np.asarray(values, dtype=np.float64).reshape(len(columns), -1)
+        values = np.asarray(values, dtype=np.float64)
+        if values.ndim == 1:  # one value per row (also on a rank without rows)
+            values = values[:, None]
         n = self.hi - self.lo
         key = np.asarray(columns, dtype=np.int64) - self.lo
         if groups is not None:
