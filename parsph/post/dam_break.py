@@ -118,55 +118,56 @@ def extremes(t, p, window=TOP_WINDOW):
     return float(s.min()), float(s.max())
 
 
-def runup(out_dir):
-    """[(t, run-up height (m), particles above RUNUP_HIGH)] at the far wall, per snapshot;
-    written to DIR/runup.csv, which is read instead where the snapshots are gone (the runs
-    of the validation page keep their tables, not their particles)."""
-    out_dir = Path(out_dir)
-    rows = []
-    for path in sorted((out_dir / "snapshots").glob("*.h5")):
-        d = load(path)
-        x = d["position"]
-        near = (d["kind"] == 0) & (x[:, 0] < RUNUP_REACH)
-        z = np.sort(x[near, 2])[::-1]
-        height = float(z[RUNUP_RANK - 1]) if len(z) >= RUNUP_RANK else 0.0
-        rows.append([float(d["attrs"]["time"]), height, int(np.count_nonzero(z > RUNUP_HIGH))])
-    table = out_dir / "runup.csv"
-    if rows:
-        with open(table, "w") as f:
-            f.write("time [s],runup [m],above_1m [-]\n")
-            f.writelines(f"{t!r},{h!r},{n}\n" for t, h, n in rows)
-    elif table.exists():
-        d = np.atleast_2d(np.loadtxt(table, delimiter=",", skiprows=1))
-        rows = [[float(t), float(h), int(n)] for t, h, n in d]
-    return rows
+def _runup_row(d):
+    """[t, run-up height (m), particles above RUNUP_HIGH] of one snapshot."""
+    x = d["position"]
+    near = (d["kind"] == 0) & (x[:, 0] < RUNUP_REACH)
+    z = np.sort(x[near, 2])[::-1]
+    height = float(z[RUNUP_RANK - 1]) if len(z) >= RUNUP_RANK else 0.0
+    return [float(d["attrs"]["time"]), height, int(np.count_nonzero(z > RUNUP_HIGH))]
 
 
-def density(out_dir):
-    """[(t, largest |rho/rho0 - 1|, its 99.9th percentile, particles above 5 %)] of the
-    fluid, per snapshot; written to DIR/density.csv and read from it where the snapshots are
-    gone (as runup)."""
+def _density_row(d):
+    """[t, largest |rho/rho0 - 1|, its 99.9th percentile, particles above 5 %] of the fluid of
+    one snapshot (None without densities or fluid)."""
+    if "density" not in d:
+        return None
+    rho0 = float(d["attrs"]["parameters"]["physics"]["rho0"])
+    e = np.abs(d["density"][d["kind"] == 0] / rho0 - 1.0)
+    if not len(e):
+        return None
+    return [float(d["attrs"]["time"]), float(e.max()),
+            float(np.percentile(e, DENSITY_PERCENTILE)), int(np.count_nonzero(e > DENSITY_HIGH))]
+
+
+# per-snapshot tables: file, header, the row of a snapshot, the column types
+RUNUP = ("runup.csv", "time [s],runup [m],above_1m [-]", _runup_row, (float, float, int))
+DENSITY = ("density.csv", "time [s],max_excursion [-],p99.9_excursion [-],above_5pct [-]",
+           _density_row, (float, float, float, int))
+
+
+def snapshot_tables(out_dir, tables=(RUNUP, DENSITY)):
+    """The rows of each table over the snapshots (each snapshot read once), written to
+    DIR/<file> and read from it where the snapshots are gone (the runs of the validation
+    page keep their tables, not their particles)."""
     out_dir = Path(out_dir)
-    rows = []
+    found = [[] for _ in tables]
     for path in sorted((out_dir / "snapshots").glob("*.h5")):
         d = load(path)
-        if "density" not in d:
-            continue
-        rho0 = float(d["attrs"]["parameters"]["physics"]["rho0"])
-        e = np.abs(d["density"][d["kind"] == 0] / rho0 - 1.0)
-        if len(e):
-            rows.append([float(d["attrs"]["time"]), float(e.max()),
-                         float(np.percentile(e, DENSITY_PERCENTILE)),
-                         int(np.count_nonzero(e > DENSITY_HIGH))])
-    table = out_dir / "density.csv"
-    if rows:
-        with open(table, "w") as f:
-            f.write("time [s],max_excursion [-],p99.9_excursion [-],above_5pct [-]\n")
-            f.writelines(f"{t!r},{m!r},{q!r},{n}\n" for t, m, q, n in rows)
-    elif table.exists():
-        d = np.atleast_2d(np.loadtxt(table, delimiter=",", skiprows=1))
-        rows = [[float(t), float(m), float(q), int(n)] for t, m, q, n in d]
-    return rows
+        for rows, (_, _, row_of, _) in zip(found, tables):
+            row = row_of(d)
+            if row is not None:
+                rows.append(row)
+    for rows, (name, header, _, types) in zip(found, tables):
+        table = out_dir / name
+        if rows:
+            with open(table, "w") as f:
+                f.write(header + "\n")
+                f.writelines(",".join(repr(v) for v in row) + "\n" for row in rows)
+        elif table.exists():
+            d = np.atleast_2d(np.loadtxt(table, delimiter=",", skiprows=1))
+            rows.extend([kind(v) for kind, v in zip(types, r)] for r in d)
+    return found
 
 
 def metrics(sim, exp, t_max=2.0, out_dir=None):
@@ -208,7 +209,7 @@ def metrics(sim, exp, t_max=2.0, out_dir=None):
                   "reading_smoothed_max_Pa": rhi, "exp_smoothed_min_Pa": elo,
                   "exp_smoothed_max_Pa": ehi}
     if out_dir is not None:
-        rows = runup(out_dir)
+        rows, dens = snapshot_tables(out_dir)
         if rows:
             k = int(np.argmax([r[1] for r in rows]))
             high = [r[0] for r in rows if r[2] > 0]
@@ -216,12 +217,11 @@ def metrics(sim, exp, t_max=2.0, out_dir=None):
                                "above_1m_max": max(r[2] for r in rows),
                                "above_1m_first_last_s": [high[0], high[-1]] if high else None,
                                "series": rows}
-        rows = density(out_dir)
-        if rows:
-            k = int(np.argmax([r[1] for r in rows]))
-            out["density"] = {"max_excursion": rows[k][1], "max_time_s": rows[k][0],
-                              "p99_9_excursion_max": max(r[2] for r in rows),
-                              "above_5pct_max": max(r[3] for r in rows), "series": rows}
+        if dens:
+            k = int(np.argmax([r[1] for r in dens]))
+            out["density"] = {"max_excursion": dens[k][1], "max_time_s": dens[k][0],
+                              "p99_9_excursion_max": max(r[2] for r in dens),
+                              "above_5pct_max": max(r[3] for r in dens), "series": dens}
     out["targets"] = targets(out)
     return out
 
