@@ -1,11 +1,15 @@
 """Load balance in the 3-D dam break up to t = 1 s: max/mean owned particles < 1.10 at every
 rebalance check (2 ranks; the dam break moves most of the water across the tank)."""
 
+from pathlib import Path
+
 import pytest
 from mpi4py import MPI
 
 from parsph import api
 from parsph.parallel.comm import Comm
+
+JET = Path(__file__).resolve().parents[1] / "cases" / "jet.py"
 
 
 @pytest.mark.mpi(min_size=2)
@@ -54,48 +58,10 @@ def test_outflow_on_a_balance_check_with_the_work_cost(mpi_tmp_path):
     evaluation leave that work too (the run crashed on the weights' length before): a jet
     through the open end of the domain, the balance checked every step."""
     comm = MPI.COMM_WORLD
-    path = mpi_tmp_path / "jet.py"
-    if comm.rank == 0:
-        path.write_text(JET)
-    comm.Barrier()
-    res = api.run(str(path), mpi_tmp_path / "jet", t_end=0.01, output_every=0.0, probe_every=0.0,
-                  comm=Comm(comm), balance_every=1, balance_threshold=1.0, balance_cost="work")
+    res = api.run(str(JET), mpi_tmp_path / "jet", t_end=0.01, output_every=0.0, probe_every=0.0,
+                  comm=Comm(comm), balance_every=1, balance_threshold=1.0, balance_cost="work",
+                  outflow=True)
     sim = res["sim"]
     assert sim.outflow_count > 0 and sim.n_global == 64 - sim.outflow_count
     assert len(sim.balance_log) == res["steps"]
 
-
-JET = '''
-"""A jet of particles shot through the open end of a 2-D domain, the outflow on."""
-from dataclasses import dataclass
-
-import numpy as np
-
-from parsph.case import Case, Domain, Initial
-from parsph.config import param
-from parsph.geometry import lattice
-from parsph.physics.model import Physics
-
-
-@dataclass
-class Params:
-    t_end: float = param(1.0, "s", lo=0.0)
-
-
-class Jet(Case):
-    Params = Params
-
-    def physics(self):
-        return Physics(dim=2, dx=0.05, c0=500.0)
-
-    def domain(self):
-        return Domain((0.0, 0.0, 0.0), (1.0, 1.0, 0.0), outflow=True)
-
-    def particles(self, region=None):
-        pts = lattice((0.3, 0.3, 0.0), (0.7, 0.7, 0.0), 0.05, 2, region)
-        n = len(pts.x)
-        v = np.zeros_like(pts.x)
-        v[:, 0] = 50.0
-        return Initial(id=pts.index, x=pts.x, v=v, rho=np.full(n, 1000.0),
-                       mass=np.full(n, 1000.0 * 0.05 ** 2), kind=np.zeros(n, dtype=np.uint8))
-'''
