@@ -25,6 +25,7 @@ def fluid_prefix(kind):
     np.cumsum(kind == FLUID, out=out[1:])
     return out
 
+
 def rows_index(index):
     """Row indices of a selection given as indices or as a boolean mask."""
     index = np.asarray(index)

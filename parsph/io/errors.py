@@ -33,11 +33,10 @@ def os_reason(path, offset):
     """Why the operating system refuses to write `path` up to byte `offset`: HDF5's MPI-IO
     layer reports only "file write failed". A file system without room for the bytes still
     missing (offset less what the file holds, plus METADATA for HDF5's own) is a full disk;
-    otherwise the failed write is
-    asked again with one byte at the end (the file is a temporary or an output about to be
-    discarded), which a file-size limit refuses. None when neither refuses.
-    The free-space check comes first because a full disk may still have a few blocks left
-    after the failed write, where the one-byte probe would succeed."""
+    otherwise the failed write is asked again with one byte at the end (the file is a
+    temporary or an output about to be discarded), which a file-size limit refuses. None
+    when neither refuses. The free-space check comes first because a full disk may still
+    have a few blocks left after the failed write, where the one-byte probe would succeed."""
     try:
         fd = os.open(path, os.O_WRONLY)
     except OSError as e:
