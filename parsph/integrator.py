@@ -10,7 +10,8 @@ With a^n, (drho/dt)^n from the last evaluation:
 
 Positions are second order (velocity Verlet); the force sees the predicted velocity and
 density, which keeps the viscous and continuity terms second order too. A restart needs
-x, u, rho, a, drho/dt, the shift and dt: the checkpoint holds all of them.
+x, u, rho, a, drho/dt, the shift (with its free-surface flags) and dt: the checkpoint holds all
+of them.
 
     dt = CFL min( sqrt(h / max|a|), h / (c0 + max|u|), 0.125 h^2 / max nu )
 """

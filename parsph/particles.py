@@ -6,8 +6,10 @@ cell order; the boolean column `owned` tells them apart.
 
 Columns (SI units): id (global id), kind (FLUID or WALL), x (m), v (m/s), rho (kg/m^3),
 mass (kg), a (m/s^2, acceleration of the last force evaluation), drho (kg/m^3/s), shift
-(m, particle-shifting displacement to apply at the next drift), p (Pa), nu_t (m^2/s, eddy
-viscosity), vw (m/s, extrapolated wall velocity of the generalised wall boundary).
+(m/s, particle-shifting velocity of the last evaluation, applied at the next drift), surface
+(1 where the last evaluation found the fluid particle at a free surface, for the shifting),
+p (Pa), nu_t (m^2/s, eddy viscosity), vw (m/s, extrapolated wall velocity of the generalised
+wall boundary).
 """
 
 import numpy as np
@@ -50,17 +52,19 @@ COLUMNS = {
     "a": (np.float64, 3),
     "drho": (np.float64, 1),
     "shift": (np.float64, 3),
+    "surface": (np.uint8, 1),
     "p": (np.float64, 1),
     "nu_t": (np.float64, 1),
     "vw": (np.float64, 3),
 }
 # What a particle carries when it changes owner, and what a checkpoint stores (nu_t: the
 # eddy viscosity of the next force pass when it lags a step, Physics.strain_rate).
-STATE = ("id", "kind", "x", "v", "rho", "mass", "a", "drho", "shift", "nu_t")
+STATE = ("id", "kind", "x", "v", "rho", "mass", "a", "drho", "shift", "surface", "nu_t")
 # What a neighbour needs before the first pass of a force evaluation.
 HALO = ("id", "kind", "x", "v", "rho", "mass", "nu_t")
-# What a neighbour needs after the strain-rate and wall pass, before the force pass.
-HALO_LATE = ("nu_t", "p", "rho", "vw")
+# What a neighbour needs after the strain-rate and wall pass, before the force pass (surface
+# only with particle shifting).
+HALO_LATE = ("nu_t", "p", "rho", "vw", "surface")
 
 
 class Particles:

@@ -296,10 +296,17 @@ class Simulation:
             eddy_viscosity_pass(rows, cells, model, ps.nu_t)
             self.timers["strain"] += time.perf_counter() - t0
             self._late_update(("nu_t",))
+        shifting = ph.shifting > 0.0
+        if shifting:
+            # the neighbours' free-surface flags of the last evaluation (the shift next to a
+            # surface is tangential); this evaluation's go to a new array
+            self._late_update(("surface",))
         t0 = time.perf_counter()
         rates = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), ps.shift,
-                      np.zeros(len(ps)) if lagged else ps.nu_t, np.zeros((len(ps), 3)))
+                      np.zeros(len(ps)) if lagged else ps.nu_t, np.zeros((len(ps), 3)),
+                      np.zeros(len(ps), dtype=np.uint8) if shifting else ps.surface)
         force_evaluation(rows, cells, model._replace(strain_in_pass=lagged), rates, fluid_before)
+        ps.surface = rates.surface
         acc, drho = rates.acc, rates.drho
         self.wall_acc = rates.wall  # rows of self.ps: the force of the walls, for statistics
         if lagged:

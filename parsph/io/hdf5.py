@@ -24,7 +24,10 @@ from .errors import OutputError, os_reason, reason
 # dataset name -> particle column
 SNAPSHOT = {"id": "id", "kind": "kind", "position": "x", "velocity": "v", "density": "rho",
             "pressure": "p", "mass": "mass", "nu_t": "nu_t"}
-STATE = {"acceleration": "a", "drho_dt": "drho", "shift": "shift"}
+STATE = {"acceleration": "a", "drho_dt": "drho", "shift": "shift", "free_surface": "surface"}
+# state datasets that checkpoints of earlier versions lack, read as zeros (a run with particle
+# shifting continued from one has no free-surface flags for its first evaluation)
+OPTIONAL = {"free_surface"}
 
 
 def require_mpi():
@@ -169,6 +172,8 @@ def check_checkpoint(path):
             n = int(f.attrs["particles"])
             for group, mapping in (("particles", SNAPSHOT), ("state", STATE)):
                 for name in mapping:
+                    if name in OPTIONAL and name not in f[group]:
+                        continue
                     if f[group][name].shape[0] != n:
                         raise CheckpointError(f"{path}: /{group}/{name} has "
                                               f"{f[group][name].shape[0]} rows, expected {n}")
@@ -241,6 +246,8 @@ def read_checkpoint(comm, path):
         cols = {}
         for group, mapping in (("particles", SNAPSHOT), ("state", STATE)):
             for dname, col in mapping.items():
+                if dname in OPTIONAL and dname not in f[group]:
+                    continue
                 cols[col] = f[group][dname][lo:hi]
     return cols, attrs
 

@@ -59,7 +59,7 @@ from .momentum import (
     viscous_factor,
 )
 from .bands import pair_sums
-from .shifting import gradient_add, surface_threshold
+from .shifting import gradient_add, shift_velocity, surface_add, surface_threshold
 from .turbulence import (
     STRAIN_ZERO,
     length_squared,
@@ -144,6 +144,8 @@ def band_pass(rows, cells, model, rates, sums, t):
     acc = rates.acc
     drho = rates.drho
     shift = rates.shift
+    surface = rates.surface
+    surface_old = rows.surface  # the free-surface flags of the last evaluation
     nu_t_next = rates.nu_t
     wall_acc = rates.wall
     fluid_before = sums.fluid_before
@@ -357,6 +359,8 @@ def band_pass(rows, cells, model, rates, sums, t):
                         s_a = strain_add(s_a, vb * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
                     if shifting:
                         gradient_add(grad, sa, vb * dw_r, rx, ry, rz, r2)
+                        if surface_old[j]:
+                            surface_add(grad, sa, vb * dw_r, rx, ry, rz)
                 if other:
                     if renorm:
                         cx, cy, cz = corrected(corr, ib, -rx, -ry, -rz, renorm)
@@ -374,6 +378,8 @@ def band_pass(rows, cells, model, rates, sums, t):
                         strain_scatter(st, sb, va * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
                     if shifting:
                         gradient_add(grad, sb, va * dw_r, -rx, -ry, -rz, r2)
+                        if surface_old[a]:
+                            surface_add(grad, sb, va * dw_r, -rx, -ry, -rz)
         if not own:
             continue
         acc[a, 0] = ax
@@ -417,20 +423,23 @@ def band_pass(rows, cells, model, rates, sums, t):
                                            length_squared(lc2, x[a, dim - 1], mixing_depth))
             if shifting and grad[sa, 3] > surface_threshold(dim):
                 speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)
-                coeff = -shift_a * h * speed
-                shift[a, 0] = coeff * grad[sa, 0]
-                shift[a, 1] = coeff * grad[sa, 1]
-                shift[a, 2] = coeff * grad[sa, 2]
+                s0, s1, s2 = shift_velocity(grad, sa, -shift_a * h * speed)
+                shift[a, 0] = s0
+                shift[a, 1] = s1
+                shift[a, 2] = s2
+                surface[a] = 0
             else:
                 shift[a, 0] = 0.0
                 shift[a, 1] = 0.0
                 shift[a, 2] = 0.0
+                if shifting:
+                    surface[a] = 1
         # the slot is free for the fluid row a window after this one
         if strain:
             for q in range(15):
                 st[sa, q] = 0.0
         if shifting:
-            for q in range(4):
+            for q in range(7):
                 grad[sa, q] = 0.0
         if wall_law:
             for q in range(7):
@@ -443,3 +452,5 @@ def band_pass(rows, cells, model, rates, sums, t):
             shift[a, 0] = 0.0
             shift[a, 1] = 0.0
             shift[a, 2] = 0.0
+            if shifting:
+                surface[a] = 0

@@ -3,7 +3,9 @@
 Numba compiles namedtuples field by field, so a pass reads `rows.x` or `model.h` at no
 cost. Records are made by the scheduler (parsph.simulation) once per evaluation:
 
-- Rows: the particle columns a pass reads (parsph.particles; SI units).
+- Rows: the particle columns a pass reads (parsph.particles; SI units), with the shifting's
+  free-surface flags of the last evaluation (the force pass writes this evaluation's into
+  Rates).
 - Cells: the cell list (parsph.neighbours): the cell of every row, the 9 row ranges of
   every cell's neighbour columns, and where a point falls: the rank's cell box (first
   global cell, cells per axis) and the global grid (origin, cell size; m).
@@ -17,13 +19,15 @@ cost. Records are made by the scheduler (parsph.simulation) once per evaluation:
   index); the bands of rows (band t is rows bounds[t] to bounds[t + 1], its walk starts at
   row starts[t]); for each band a ring of `window` rows (a power of two; band t's fluid
   row with index i in row t * window + i % window) of the 15 strain-rate sums
-  (turbulence.strain_add), the shifting gradient and sum of r . grad W, the wall
+  (turbulence.strain_add), the shifting gradient, sum of r . grad W and the sum of V grad W
+  over the neighbours at a free surface (shifting.py), the wall
   function's grad psi, nearest wall distance and wall viscous force; and the
   renormalisation matrix (6 components) of every fluid row. An option that is off has no
   rows.
 - Rates: the arrays the force pass writes: du/dt (m/s^2), drho/dt (kg/m^3/s), the shifting
-  rate (m/s), with the strain rate taken in the force pass nu_T for the next evaluation
-  (m^2/s), and the acceleration by the walls (m/s^2).
+  velocity (m/s), with the strain rate taken in the force pass nu_T for the next evaluation
+  (m^2/s), the acceleration by the walls (m/s^2) and the free-surface flags (with shifting
+  another array than Rows', which the pass reads).
 
 A kernel binds the fields it uses one assignment per line (x = rows.x): under
 parallel=True, Numba 0.68 lost the writes to an array bound by a multi-target assignment
@@ -32,7 +36,7 @@ parallel=True, Numba 0.68 lost the writes to an array bound by a multi-target as
 
 from collections import namedtuple
 
-Rows = namedtuple("Rows", "x v vw rho p mass nu_t kind owned")
+Rows = namedtuple("Rows", "x v vw rho p mass nu_t kind owned surface")
 Cells = namedtuple("Cells", "cell ranges lo dims origin size")
 Model = namedtuple("Model", [
     "dim", "h", "kern", "sig",  # geometry of the kernel
@@ -48,14 +52,14 @@ Model = namedtuple("Model", [
     "mixing_depth",  # LES: depth of the bed mixing length (m; 0: the length is Cs h)
     "still_depth",  # momentum: depth of the still water whose pressure acts exactly (m; 0: off)
 ])
-Rates = namedtuple("Rates", "acc drho shift nu_t wall")
+Rates = namedtuple("Rates", "acc drho shift nu_t wall surface")
 Carried = namedtuple("Carried", "acc drho shift")
 Sums = namedtuple("Sums", "fluid_before bounds starts window strain grad wall corr")
 
 
 def rows_of(ps):
     """The Rows record of a Particles set (views, no copies)."""
-    return Rows(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned)
+    return Rows(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, ps.surface)
 
 
 def cells_of(cl, grid):

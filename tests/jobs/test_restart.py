@@ -13,8 +13,8 @@ CASE = ["dam_break", "--set", "dx=0.08"]
 M = 25
 
 
-def ckpt(out, step):
-    return out / "checkpoints" / f"dam_break_{step:08d}.h5"
+def ckpt(out, step, name="dam_break"):
+    return out / "checkpoints" / f"{name}_{step:08d}.h5"
 
 
 @pytest.mark.parametrize("first,second,extra", [
@@ -22,7 +22,18 @@ def ckpt(out, step):
     (2, 3, []), (3, 1, []), (1, 3, []),
     (2, 3, ["--set", "strain_rate=current"])], ids=["2-3", "3-1", "1-3", "2-3-strain-current"])
 def test_restart_on_other_rank_count_is_bit_for_bit(tmp_path, first, second, extra):
-    case = CASE + extra
+    split_run_is_whole(tmp_path, CASE + extra, first, second)
+
+
+def test_restart_with_shifting_is_bit_for_bit(tmp_path):
+    """The shifting velocities and free-surface flags of the last evaluation travel in the
+    checkpoint (the channel: a free surface, periodic slabs; probes every 0.01 s)."""
+    split_run_is_whole(tmp_path, ["channel", "--set", "dx=0.0125", "--set", "lx=2",
+                                  "--set", "ly=1", "--set", "perturbation=1",
+                                  "--set", "shifting=2"], 2, 3, "channel", probe_rows=2)
+
+
+def split_run_is_whole(tmp_path, case, first, second, name="dam_break", probe_rows=10):
     whole = tmp_path / "whole"
     r = mpirun(first, *case, "--max-steps", str(2 * M), "--out", str(whole), cwd=tmp_path)
     assert r.returncode == 0, r.stderr
@@ -33,11 +44,11 @@ def test_restart_on_other_rank_count_is_bit_for_bit(tmp_path, first, second, ext
                "--restart", "latest", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "restarted from" in r.stderr
-    assert_same_state(ckpt(whole, 2 * M), ckpt(split, 2 * M))
+    assert_same_state(ckpt(whole, 2 * M, name), ckpt(split, 2 * M, name))
     # probes fall on the same times after a restart (the schedule is a grid, not t_restart + k dt)
     a = np.loadtxt(whole / "probes.csv", delimiter=",", skiprows=1)
     b = np.loadtxt(split / "probes.csv", delimiter=",", skiprows=1)
-    assert a.shape == b.shape and len(a) >= 10
+    assert a.shape == b.shape and len(a) >= probe_rows
     # and the same values: a point's sums have the same bits on any number of ranks
     np.testing.assert_array_equal(a, b)
     print(f"{first} ranks x {2 * M} steps == {first} ranks x {M} + {second} ranks x {M}: identical")

@@ -24,7 +24,8 @@ STATES = [
 
 
 def rates_of(n, nu_t):
-    return Rates(np.zeros((n, 3)), np.zeros(n), np.zeros((n, 3)), nu_t, np.zeros((n, 3)))
+    return Rates(np.zeros((n, 3)), np.zeros(n), np.zeros((n, 3)), nu_t, np.zeros((n, 3)),
+                 np.zeros(n, np.uint8))
 
 
 @pytest.mark.parametrize("case,params,steps", STATES, ids=[s[0] for s in STATES])

@@ -19,7 +19,7 @@ def test_force_pass_strain_equals_its_own_sweep(tmp_path):
     own = np.zeros(len(ps))
     eddy_viscosity_pass(rows_of(ps), cells_of(sim.cells, sim.grid), model, own)
     rates = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), np.zeros((len(ps), 3)),
-                  np.full(len(ps), np.nan), np.zeros((len(ps), 3)))
+                  np.full(len(ps), np.nan), np.zeros((len(ps), 3)), np.zeros(len(ps), np.uint8))
     cells = cells_of(sim.cells, sim.grid)
     force_evaluation(rows_of(ps), cells, model._replace(strain_in_pass=True), rates)
     fluid = ps.owned & (ps.kind == FLUID)
@@ -30,7 +30,7 @@ def test_force_pass_strain_equals_its_own_sweep(tmp_path):
     assert np.all(rates.nu_t[ps.owned & (ps.kind != FLUID)] == 0.0)
     # the rest of the force pass does not depend on where the strain rate is taken
     plain = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), np.zeros((len(ps), 3)), ps.nu_t,
-                  np.zeros((len(ps), 3)))
+                  np.zeros((len(ps), 3)), np.zeros(len(ps), np.uint8))
     force_evaluation(rows_of(ps), cells_of(sim.cells, sim.grid), model, plain)
     assert np.array_equal(plain.acc[ps.owned], rates.acc[ps.owned])
     assert np.array_equal(plain.drho[ps.owned], rates.drho[ps.owned])

@@ -83,7 +83,8 @@ def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_ax
                   shift_u=0.0, renorm=False, cs=0.0, strain_in_pass=False,
                   mixing_depth=0.0, still_depth=0.0)
     wall = np.zeros((len(rows), 3))
-    force_evaluation(rows_of(rows), cells_of(cells, grid), model, Rates(acc, drho, shift, rows.nu_t, wall))
+    rates = Rates(acc, drho, shift, rows.nu_t, wall, np.zeros(len(rows), np.uint8))
+    force_evaluation(rows_of(rows), cells_of(cells, grid), model, rates)
     # p = 0, g = 0 and a uniform stream: the walls' shear is the only force, and the force
     # pass reports it as the walls' force (the statistics' wall stress)
     fluid = rows.owned & (rows.kind == FLUID)

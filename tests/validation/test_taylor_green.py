@@ -6,8 +6,11 @@ the whole velocity field (volume-weighted over every particle), not by one parti
 - L2 error: ||u - u_exact|| / ||u_exact|| over the particles, with the observed order of
   convergence between the resolutions.
 
-Measured on an AMD EPYC (AVX2), the same with NUMBA_CPU_NAME=generic: amplitude +0.59 /
-+0.99 / +1.12 %, L2 4.26 / 3.14 / 2.36 % (order 0.44, 0.41). Initial positions perturbed by
+Measured on an Intel Xeon (AVX-512) since the tangential shift next to particles flagged at
+a surface (session 14): amplitude -0.07 / -0.50 / +0.19 %, L2 4.57 / 2.72 / 1.41 % (order
+0.75, 0.95); with NUMBA_CPU_NAME=generic -0.07 / -0.48 / +0.21 %, 4.57 / 2.75 / 1.39 % (0.73,
+0.98). Before it, on an AMD EPYC (AVX2), the same with NUMBA_CPU_NAME=generic: amplitude
++0.59 / +0.99 / +1.12 %, L2 4.26 / 3.14 / 2.36 % (order 0.44, 0.41). Initial positions perturbed by
 1e-12 m (what other last bits do to a particle run) moved them to +0.59 / +1.28 / +1.42 %
 and 4.26 / 3.07 / 2.48 % (order 0.47, 0.31), while max |u| went from -1.09 / +1.24 / +0.32 %
 to -1.09 / +1.06 / +0.67 %: that figure ranks its three values by noise. The bounds below
