@@ -2,13 +2,10 @@
 particles are shifted along it only."""
 
 import numpy as np
+from bed import water_over_bed
 
 from parsph.kernels import NAMES, sigma
-from parsph.neighbours import Grid, build
-from parsph.parallel.comm import Comm
-from parsph.parallel.decomposition import Slabs
-from parsph.parallel.halo import Halo
-from parsph.particles import FLUID, WALL, Particles
+from parsph.particles import FLUID
 from parsph.physics.continuity import DDT_NONE
 from parsph.physics.forces import force_evaluation
 from parsph.physics.records import Model, Rates, cells_of, rows_of
@@ -23,26 +20,8 @@ def water_on_a_bed(moved=None):
     """A lattice of still water (p = 0, g = 0) over a bed, periodic in x and y, its surface
     free; `moved`: (row, displacement) of one fluid particle. Returns the rows (sorted, with
     the halo images), the cells and the model with shifting on."""
-    side = 12 * DX
-    lo, hi = np.array([0.0, 0.0, -3 * DX]), np.array([side, side, (LAYERS + 4) * DX])
-    c = (np.arange(12) + 0.5) * DX
-    z = np.concatenate([-(np.arange(3) + 0.5) * DX, (np.arange(LAYERS) + 0.5) * DX])
-    gx, gy, gz = np.meshgrid(c, c, z, indexing="ij")
-    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
-    if moved is not None:
-        x[moved[0]] += moved[1]
-    n = len(x)
-    kind = np.where(x[:, 2] < 0, WALL, FLUID).astype(np.uint8)
-    ps = Particles(n, id=np.arange(n), x=x, rho=np.full(n, 1000.0),
-                   mass=np.full(n, 1000.0 * DX ** 3), kind=kind)
+    rows, cells, grid = water_over_bed(DX, LAYERS, moved=moved)
     h = 1.3 * DX
-    periodic = (True, True, False)
-    grid = Grid.for_domain(lo, hi, periodic, 2 * h, 3)
-    halo = Halo(Comm(), Slabs(0, np.array([0, grid.shape[0]]), True, 0, 1), grid, lo, hi,
-                periodic)
-    rows = halo.build(ps)
-    order, cells = build(grid, rows.x, rows.id)
-    rows.permute(order)
     kern = NAMES["wendland"]
     model = Model(dim=3, h=h, kern=kern, sig=sigma(kern, 3, h), nu0=1e-6, rho0=1000.0, c0=20.0,
                   b=1000.0 * 20.0 ** 2 / 7, gamma=7.0, pb=0.0, gx=0.0, gy=0.0, gz=0.0, fx=0.0,

@@ -5,13 +5,10 @@ the stress rho u_tau^2 per unit area, against the stream, with nothing along the
 import math
 
 import numpy as np
+from bed import SIDE, water_over_bed
 
 from parsph.kernels import NAMES, dw, sigma
-from parsph.neighbours import Grid, build
-from parsph.parallel.comm import Comm
-from parsph.parallel.decomposition import Slabs
-from parsph.parallel.halo import Halo
-from parsph.particles import FLUID, WALL, Particles
+from parsph.particles import FLUID, WALL
 from parsph.physics.continuity import DDT_NONE
 from parsph.physics.forces import force_evaluation
 from parsph.physics.records import Model, Rates, cells_of, rows_of
@@ -51,26 +48,10 @@ def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_ax
     wall layers, periodic in x and y; p = 0 and g = 0, so the wall stress is the only force.
     wall_sample: the height of the seed's point M over each particle, in h (0: its own
     velocity). Returns the rows, their accelerations by the walls and the box."""
-    side = 12 * dx
-    lo, hi = np.array([0.0, 0.0, -3 * dx]), np.array([side, side, (layers + 4) * dx])
-    c = (np.arange(12) + 0.5) * dx
-    z = np.concatenate([-(np.arange(3) + 0.5) * dx, (np.arange(layers) + 0.5) * dx])
-    gx, gy, gz = np.meshgrid(c, c, z, indexing="ij")
-    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
-    n = len(x)
-    kind = np.where(x[:, 2] < 0, WALL, FLUID).astype(np.uint8)
-    v = np.zeros_like(x)
-    v[kind == FLUID, 0] = speed if profile is None else profile(x[kind == FLUID, 2])
-    ps = Particles(n, id=np.arange(n), x=x, v=v, rho=np.full(n, 1000.0),
-                   mass=np.full(n, 1000.0 * dx ** 3), kind=kind)
+    side = SIDE * dx
+    rows, cells, grid = water_over_bed(
+        dx, layers, (lambda z: np.full_like(z, speed)) if profile is None else profile)
     h = 1.3 * dx
-    periodic = (True, True, False)
-    grid = Grid.for_domain(lo, hi, periodic, 2 * h, 3)
-    halo = Halo(Comm(), Slabs(0, np.array([0, grid.shape[0]]), True, 0, 1), grid, lo, hi,
-                periodic)
-    rows = halo.build(ps)
-    order, cells = build(grid, rows.x, rows.id)
-    rows.permute(order)
     kern = NAMES["wendland"]
     acc = np.zeros((len(rows), 3))
     drho = np.zeros(len(rows))

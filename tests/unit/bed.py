@@ -1,0 +1,42 @@
+"""A lattice of water over a bed of three wall layers, periodic in x and y (12 x 12 spacings),
+sorted into rows with the halo's periodic images as a one-rank run makes them: the set-up
+of the force-pass tests of the wall function and of the shifting."""
+
+import numpy as np
+
+from parsph.neighbours import Grid, build
+from parsph.parallel.comm import Comm
+from parsph.parallel.decomposition import Slabs
+from parsph.parallel.halo import Halo
+from parsph.particles import FLUID, WALL, Particles
+
+SIDE = 12  # spacings along x and y
+
+
+def water_over_bed(dx, layers, velocity=None, moved=None):
+    """Rows (sorted, with the periodic images), the cell list and the grid of `layers` fluid
+    layers over the bed at rest (rho = 1000 kg/m^3, h = 1.3 dx), the surface free with two
+    empty cells above it. velocity(z): u along x of the fluid at height z; moved:
+    (particle, displacement) of one particle of the lattice."""
+    lo, hi = np.array([0.0, 0.0, -3 * dx]), np.array([SIDE * dx, SIDE * dx, (layers + 4) * dx])
+    c = (np.arange(SIDE) + 0.5) * dx
+    z = np.concatenate([-(np.arange(3) + 0.5) * dx, (np.arange(layers) + 0.5) * dx])
+    gx, gy, gz = np.meshgrid(c, c, z, indexing="ij")
+    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    if moved is not None:
+        x[moved[0]] += moved[1]
+    n = len(x)
+    kind = np.where(x[:, 2] < 0, WALL, FLUID).astype(np.uint8)
+    v = np.zeros_like(x)
+    if velocity is not None:
+        v[kind == FLUID, 0] = velocity(x[kind == FLUID, 2])
+    ps = Particles(n, id=np.arange(n), x=x, v=v, rho=np.full(n, 1000.0),
+                   mass=np.full(n, 1000.0 * dx ** 3), kind=kind)
+    periodic = (True, True, False)
+    grid = Grid.for_domain(lo, hi, periodic, 2 * 1.3 * dx, 3)
+    halo = Halo(Comm(), Slabs(0, np.array([0, grid.shape[0]]), True, 0, 1), grid, lo, hi,
+                periodic)
+    rows = halo.build(ps)
+    order, cells = build(grid, rows.x, rows.id)
+    rows.permute(order)
+    return rows, cells, grid
