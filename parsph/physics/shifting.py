@@ -20,17 +20,17 @@ the water, are shifted up along the concentration gradient every step, at A h |u
 
 Not included: a shift in the continuity equation. The shift moves particles of fixed mass
 without telling their densities, and in the turbulent channel (cases/channel.py, H / dx = 12,
-A = 2) the shifted column rose by 7 % (its top layer a spacing above the still water's, the
-bulk's sum of V_b W_ab 0.935 where a lattice has 1.01) and its pressure stood 120-160 Pa
+A = 2) the shifted water spreads: the bulk's sum of V_b W_ab falls to 0.93-0.94 where a
+lattice has 1.01, the top layer stands half a spacing higher and the column's pressure
 above the still water's. Both consistent forms were tried (docs/validation/channel.md,
 "Shifting made consistent"): the particle taking the water's density where it goes,
 drho_a/dt += delta u_a . grad rho_a (the quasi-Lagrangian continuity of ALE formulations),
 changed neither the rise nor anything else measured; continuity with u + delta u
 (drho_a/dt -= rho_a div(delta u)_a, a particle's volume following the shift) kept the
-column's height and its sum at 1.00, but doubled the velocity noise and made the
-Taylor-Green vortex blow up at t = 0.2-0.26 s. The tangential shift alone does not stop the
-rise either (top layer 1.077 H against 1.083 H without it): the layers under the surface are
-not what lifts it.
+column's height and its sum at 1.01, but gave twice the velocity noise of the unshifted run
+and made the Taylor-Green vortex blow up at t = 0.2-0.26 s. The tangential shift alone does
+not stop the rise either (top layer at 1.022 H against 1.019 H without it): the layers under
+the surface are not what lifts it.
 """
 
 import numba as nb
@@ -39,7 +39,6 @@ import numba as nb
 @nb.njit(cache=True, inline="always")
 def surface_threshold(dim):
     return 1.5 if dim == 2 else 2.75
-
 
 
 @nb.njit(cache=True, inline="always")
