@@ -2,12 +2,14 @@
 only fails on rank 0's report too, and a rank left waiting in a collective by a rank that
 failed ends the job within seconds instead of hanging."""
 
-import os
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+import pytest
+from jobrun import ENV, MPIRUN
 
 MPI_TESTS = Path(__file__).resolve().parents[1] / "mpi"
 ROOT = MPI_TESTS.parents[1]
@@ -43,11 +45,11 @@ def test_rank_1_fails_rank_0_waits_for_it():
 def run(tmp_path, body, seconds):
     (tmp_path / "conftest.py").write_text(CONFTEST)
     (tmp_path / "test_case.py").write_text(body)
-    env = dict(os.environ, PARSPH_MPI_GUARD_SECONDS=str(seconds), NUMBA_NUM_THREADS="1",
-               OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
+    if MPIRUN is None:
+        pytest.skip("needs mpirun")
+    env = dict(ENV, PARSPH_MPI_GUARD_SECONDS=str(seconds))
     t0 = time.monotonic()
-    r = subprocess.run(["mpirun", "-n", "2", str(ROOT / "scripts" / "rank0-output.sh"),
+    r = subprocess.run([MPIRUN, "--oversubscribe", "-n", "2", str(ROOT / "scripts" / "rank0-output.sh"),
                         sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--color=no",
                         "--with-mpi", "--rootdir", str(tmp_path), str(tmp_path / "test_case.py")],
                        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
@@ -55,7 +57,7 @@ def run(tmp_path, body, seconds):
 
 
 def test_a_failure_on_rank_1_fails_rank_0s_report(tmp_path):
-    r, took = run(tmp_path, ONE_RANK_FAILS, 60)
+    r, _ = run(tmp_path, ONE_RANK_FAILS, 60)
     print(r.stdout[-1500:])
     assert r.returncode != 0
     assert "failed on rank(s) [1]" in r.stdout and "rank 1 went wrong" in r.stdout

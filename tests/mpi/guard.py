@@ -42,20 +42,20 @@ def pytest_runtest_makereport(item, call):
     rep = outcome.get_result()
     if rep.when != "call" or MPI.COMM_WORLD.size == 1:
         return
-    comm = _comm
     seconds = float(os.environ.get("PARSPH_MPI_GUARD_SECONDS", "120"))
     mine = np.array([1 if rep.failed else 0], dtype=np.int64)
     failed = np.zeros(1, dtype=np.int64)
-    req = comm.Iallreduce(mine, failed, op=MPI.SUM)
+    req = _comm.Iallreduce(mine, failed, op=MPI.SUM)
     start = time.monotonic()
     while not req.Test():
         if time.monotonic() - start > seconds:
-            _abort(comm, item, rep, seconds)
+            _abort(_comm, item, rep, seconds)
         time.sleep(0.005)
     if failed[0] == 0:
         return
-    texts = comm.gather(rep.longreprtext if rep.failed else "", root=0)
-    if comm.rank == 0 and not rep.failed:
-        ranks = [r for r, t in enumerate(texts) if t]
+    # (failed, message) of every rank: a failure's message may be empty
+    reports = _comm.gather((rep.failed, rep.longreprtext if rep.failed else ""), root=0)
+    if _comm.rank == 0 and not rep.failed:
+        ranks = [r for r, (bad, _) in enumerate(reports) if bad]
         rep.outcome = "failed"
-        rep.longrepr = f"failed on rank(s) {ranks} (passed on rank 0):\n{texts[ranks[0]]}"
+        rep.longrepr = f"failed on rank(s) {ranks} (passed on rank 0):\n{reports[ranks[0]][1]}"
