@@ -13,6 +13,8 @@
                                            resolved flow and how much particle noise ->
                                            DIR/coherence.csv, coherence.png [--since T]
                                            [--t-max T] [--patch N] [--compare LABEL=DIR]
+    python -m parsph.post rolls DIR        channel: the start-up rolls' amplitude over time ->
+                                           DIR/rolls.csv, rolls.png [--compare LABEL=DIR]
     python -m parsph.post view DIR         3-D view (ParaView) at --time -> DIR/view_<time>s.png
 """
 
@@ -21,7 +23,7 @@ import json
 import math
 import sys
 
-from . import balance, channel, coherence, dam_break, dam_break_2d, pair_stress, view
+from . import balance, channel, coherence, dam_break, dam_break_2d, pair_stress, rolls, view
 
 
 def main(argv=None):
@@ -29,7 +31,7 @@ def main(argv=None):
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what",
                     choices=("balance", "channel", "coherence", "dam_break", "dam_break_2d",
-                             "pair_stress", "view"))
+                             "pair_stress", "rolls", "view"))
     ap.add_argument("dir")
     ap.add_argument("--png", help="balance, view: output file (default DIR/balance.png, "
                     "DIR/view_<time>s.png)")
@@ -38,7 +40,7 @@ def main(argv=None):
     ap.add_argument("--size", default="1600x900", help="view: image size WxH in pixels")
     ap.add_argument("--data", default=str(dam_break.DATA), help="dam_break: measured series")
     ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
-                    help="dam_break, dam_break_2d, channel, pair_stress, coherence: another "
+                    help="dam_break, dam_break_2d, channel, pair_stress, coherence, rolls: another "
                     "run to draw in the same figures")
     ap.add_argument("--t-min", type=float, default=0.0, help="dam_break: start of the time axes (s)")
     ap.add_argument("--since", type=float, default=0.0,
@@ -86,6 +88,18 @@ def main(argv=None):
                              f"{resolved:+.3f} Pa; balance -{balance_pa:.3f} Pa\n")
         sys.stdout.write(f"wrote {args.dir}/pair_stress.csv, "
                          f"{pair_stress.figure(args.dir, runs).name}\n")
+        return 0
+    if args.what == "rolls":
+        try:
+            rows = rolls.table(args.dir)
+            png = rolls.figure(args.dir, runs)
+        except FileNotFoundError as e:
+            sys.stderr.write(f"python -m parsph.post rolls: {e}\n")
+            return 2
+        for t, aw, av, fw, fv in rows:
+            sys.stdout.write(f"t = {t:7.3f} s: w {aw:+.3f} u_tau ({fw:+.3f} of the start's), "
+                             f"v {av:+.3f} u_tau ({fv:+.3f})\n")
+        sys.stdout.write(f"wrote {args.dir}/rolls.csv, {png.name}\n")
         return 0
     if args.what == "view":
         width, height = (int(v) for v in args.size.lower().split("x"))

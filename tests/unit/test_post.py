@@ -1,5 +1,5 @@
 """Figures from output directories: dam break and 2-D collapse against the experiments, slab
-faces."""
+faces, the channel's profiles and its start-up rolls."""
 
 import json
 import shutil
@@ -106,6 +106,24 @@ def test_channel_figures_and_metrics(tmp_path):
     rows = (out / "figures_of_merit.md").read_text().splitlines()
     assert rows[-2].startswith("| ch | sampled | 0.12 | 12 | 1H x 1H |")
     assert rows[-1].startswith("| own u | log_law | 0.12 | 12 | 1H x 1H |")
+
+
+def test_rolls_table_and_figure(tmp_path):
+    """The rolls' amplitudes are the case's at the start (1 of the start's), their table and
+    figure are written, and the table is read back once the snapshots are gone."""
+    from parsph.post import rolls
+    out = tmp_path / "ch"
+    api.run("channel", out, max_steps=20, output_every=0.002, dx=0.1 / 12, lx=1.0, ly=1.0,
+            perturbation=1.0, stats_start=10.0)
+    rows = rolls.table(out)
+    t0, aw, av, fw, fv = rows[0]
+    print(f"t = 0: w {aw:.4f} u_tau ({fw:.4f}), v {av:.4f} u_tau ({fv:.4f})")
+    assert t0 == 0.0 and abs(fw - 1.0) < 0.01 and abs(fv - 1.0) < 0.01
+    assert abs(aw + 0.5) < 0.005 and abs(av - 0.125) < 0.002  # A u_tau / 2 and / 8
+    assert len(rows) >= 2 and all(0.9 < r[3] < 1.1 for r in rows)
+    assert rolls.figure(out, {"again": out}).stat().st_size > 1000
+    shutil.rmtree(out / "snapshots")
+    assert rolls.table(out) == rows
 
 
 def test_dam_break_2d_front_against_martin_moyce(tmp_path):

@@ -1,0 +1,95 @@
+"""How long the channel's start-up rolls live: their amplitude over time.
+
+    python -m parsph.post rolls DIR [--compare LABEL=DIR]
+
+The channel's `perturbation` (cases/channel.py) adds streamwise rolls of amplitude A u_tau,
+k = 2 pairs across the span, whose mean along x is
+
+    w = -(A u_tau / 2) cos(4 pi y / Ly) sin^2(pi z / H),
+    v =  (A u_tau / 8) sin(4 pi y / Ly) sin(2 pi z / H).
+
+For every snapshot the fluid's w and v (rows with 0 < z < H) are projected on these shapes
+(least squares: sum q g / sum g^2) and divided by the start's amplitudes: 1 at t = 0, and
+in water that only the viscosities resist about exp(-(nu + nu_T) k^2 t), with
+k^2 = (4 pi / Ly)^2 + (pi / H)^2 = 1.7e4 m^-2 for Ly = H = 0.1 m.
+A pressure term whose error depends on the particles' arrangement makes the water resist
+being turned over like an elastic solid: the rolls reverse within a third of a second
+(docs/validation/channel.md, "What resists the rolls"). Written to DIR/rolls.csv (time,
+w and v amplitudes over u_tau, over the start's) and drawn in DIR/rolls.png with the runs
+of --compare.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..io import load
+from .panels import finish, row_of_panels
+
+COLUMNS = ("time [s]", "w amplitude/u_tau [-]", "v amplitude/u_tau [-]",
+           "w over start [-]", "v over start [-]")
+PAIRS = 2  # roll pairs across the span, as cases/channel.py makes them
+
+
+def shapes(y, z, ly, depth):
+    """(w shape, v shape) of the rolls' x-mean at (y, z) (m): cos(4 pi y/Ly) sin^2(pi z/H),
+    sin(4 pi y/Ly) sin(2 pi z/H)."""
+    ay = 2.0 * math.pi * PAIRS / ly
+    return (np.cos(ay * y) * np.sin(math.pi * z / depth) ** 2,
+            np.sin(ay * y) * np.sin(2.0 * math.pi * z / depth))
+
+
+def amplitudes(x, v, ly, depth):
+    """(w, v) amplitudes (m/s) of the fluid rows at x with velocities v on the rolls' shapes."""
+    inside = (x[:, 2] > 0.0) & (x[:, 2] < depth)
+    gw, gv = shapes(x[inside, 1], x[inside, 2], ly, depth)
+    return (float(np.sum(v[inside, 2] * gw) / np.sum(gw * gw)),
+            float(np.sum(v[inside, 1] * gv) / np.sum(gv * gv)))
+
+
+def snapshot_row(path):
+    """A row of COLUMNS for one snapshot of a channel run (nan ratios without rolls)."""
+    d = load(path)
+    case = d["attrs"]["parameters"]["case"]
+    depth = case["depth"]
+    u_tau = math.sqrt(9.81 * depth * math.sin(math.radians(case["slope"])))
+    fluid = d["kind"] == 0
+    aw, av = amplitudes(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth, depth)
+    a = case["perturbation"] * u_tau
+    start_w, start_v = -0.5 * a, a / (4.0 * PAIRS)
+    return (float(d["attrs"]["time"]), aw / u_tau, av / u_tau,
+            aw / start_w if a > 0 else math.nan, av / start_v if a > 0 else math.nan)
+
+
+def table(out_dir):
+    """The rows of every snapshot in DIR/snapshots, written to DIR/rolls.csv, or where the
+    snapshots are gone the rows of that file."""
+    out_dir = Path(out_dir)
+    paths = sorted((out_dir / "snapshots").glob("*.h5"))
+    csv = out_dir / "rolls.csv"
+    if paths:
+        rows = [snapshot_row(p) for p in paths]
+        with open(csv, "w") as f:
+            f.write(",".join(COLUMNS) + "\n")
+            f.writelines(",".join(repr(v) for v in r) + "\n" for r in rows)
+        return rows
+    if csv.exists():
+        return [tuple(float(v) for v in line.split(","))
+                for line in csv.read_text().splitlines()[1:]]
+    raise FileNotFoundError(f"{out_dir}: no snapshots and no rolls.csv")
+
+
+def figure(out_dir, runs=None):
+    """DIR/rolls.png: the w and v amplitudes over the start's against time, DIR's and those
+    of the runs in `runs` ({label: dir})."""
+    out_dir = Path(out_dir)
+    plt, fig, axes, dirs = row_of_panels(out_dir, runs, 2)
+    for label, d, colour in dirs:
+        rows = np.array(table(d))
+        for ax, col in zip(axes, (3, 4)):
+            ax.plot(rows[:, 0], rows[:, col], color=colour, label=label)
+    for ax, name in zip(axes, ("w", "v")):
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_title(f"the rolls' {name}, x-mean on its start-up shape")
+    return finish(plt, fig, axes, "amplitude / the start's", out_dir / "rolls.png")
