@@ -21,10 +21,10 @@ Pressure (`still_pressure`, on by default): the momentum equation's pressure ter
 p - rho0 g cos(theta) (H - z), the still water's pressure taken out, and its gradient acts
 exactly (momentum.py). Without it the symmetric SPH pressure term on the sliding particle
 layers carries the bed's stress itself (its error scales with the 1 kPa it sees, the bed
-stress is 1 Pa) and every run became a plug (docs/validation/channel.md). With
-`still_vertical` it is taken out of the horizontal pair terms only and the vertical ones see
-the whole pressure: with shifting, the quietest arrangement without the shifted column
-spreading (unstable without shifting; docs/validation/channel.md, session 16).
+stress is 1 Pa) and every run became a plug (docs/validation/channel.md): the particles'
+arrangement resists shear like an elastic solid, and the start's rolls reverse within 0.3 s
+where with the subtraction they decay as the viscosities let them
+(tests/validation/test_channel_rolls.py).
 Eddy viscosity (`sgs_length`): Smagorinsky's, nu_T = (Cs h)^2 |S| (the seed's), or with
 `mixing` the larger of that length and the open-channel mixing length kappa z sqrt(1 - z/H)
 (turbulence.py): the stress-carrying model for resolutions whose resolved eddies cannot carry
@@ -83,9 +83,6 @@ class Params:
     still_pressure: bool = param(True, help="subtract the still water's pressure"
                                  " rho0 g cos(theta) (H - z) in the pressure term and apply its"
                                  " gradient exactly (momentum.py)")
-    still_vertical: bool = param(False, help="with still_pressure: the still water's"
-                                 " pressure taken out of the horizontal pair terms only, the"
-                                 " vertical ones see the whole pressure (momentum.py)")
     sgs_length: str = param("smagorinsky", choices=("smagorinsky", "mixing"),
                             help="LES length: Cs h, or the larger of Cs h and the open-channel"
                                  " mixing length kappa z sqrt(1 - z/H)")
@@ -134,10 +131,6 @@ class Channel(Case):
         if params.dx > params.depth / 8:
             raise ConfigError(f"parameter 'dx' = {params.dx:g} is out of range; allowed: at most "
                               f"depth / 8 = {params.depth / 8:g} m (8 layers over the depth)")
-        if params.still_vertical and not params.still_pressure:
-            raise ConfigError("parameter 'still_vertical' = true is not allowed with"
-                              " still_pressure = false (it says where the still water's"
-                              " pressure is taken out)")
         for name in ("lx", "ly"):
             length = getattr(params, name) * params.depth
             support = 2.0 * params.h_over_dx * params.dx
@@ -167,7 +160,6 @@ class Channel(Case):
                        renormalise=p.renormalise,
                        mixing_depth=p.depth if p.sgs_length == "mixing" else 0.0,
                        still_depth=p.depth if p.still_pressure else 0.0,
-                       still_vertical=p.still_vertical,
                        wall_law=p.wall_law != "no_slip",
                        wall_sample=1.0 if p.wall_law == "sampled" else 0.0)
 

@@ -325,7 +325,7 @@ class Simulation:
                      ph.dx, ph.p_background if ph.wall_pressure_floor else -math.inf,
                      ph.wall_sample * ph.h, self.slabs.axis, ph.shifting,
                      self.umax, ph.renormalise, ph.cs, False, ph.mixing_depth,
-                     ph.still_depth, ph.still_vertical)
+                     ph.still_depth)
 
     def _late_update(self, names):
         assert set(names) <= set(HALO_LATE)

@@ -55,9 +55,7 @@ from .momentum import (
     pair_pressure,
     pair_viscosity,
     pressure_factor,
-    still_over_rho2,
     still_pressure,
-    vertical_terms,
     viscous_factor,
 )
 from .bands import pair_sums
@@ -176,8 +174,6 @@ def band_pass(rows, cells, model, rates, sums, t):
     wall_law = model.wall_law
     strain = model.strain_in_pass
     still_depth = model.still_depth
-    # the vertical pair terms see the whole pressure (momentum.py): p_s / rho^2 of each row
-    vertical = model.still_vertical and still_depth > 0.0
     g_up = gz if dim == 3 else gy  # gravity along the last axis (z in 3-D, y in 2-D)
     r2max = 4.0 * h * h
     eta2 = 0.01 * h * h
@@ -206,7 +202,7 @@ def band_pass(rows, cells, model, rates, sums, t):
         ax = gx + model.fx
         ay = gy + model.fy
         az = gz + model.fz
-        if still_depth > 0.0 and not vertical and x[a, dim - 1] < still_depth:
+        if still_depth > 0.0 and x[a, dim - 1] < still_depth:
             # the still water's pressure gradient, exactly: -(1/rho) d p_still / dz
             if dim == 3:
                 az -= rho0 / rho[a] * g_up
@@ -241,8 +237,6 @@ def band_pass(rows, cells, model, rates, sums, t):
         ia = fluid_before[a]
         sa = base + (ia & mask)  # the row's slot in the band's rings
         rho_a, ma, va, pa_rho2, nu_a = row_state(rows, a, model, g_up)
-        sa_rho2 = still_over_rho2(x[a, dim - 1], still_depth, rho0, g_up, rho_a) if vertical \
-            else 0.0
         # row a's sums so far (from the rows before it), carried on in registers
         ax = acc[a, 0] if own else 0.0
         ay = acc[a, 1] if own else 0.0
@@ -265,11 +259,6 @@ def band_pass(rows, cells, model, rates, sums, t):
                 ib = fluid_before[j]
                 sb = base + (ib & mask)
                 rho_b, mb, vb, pb_rho2, nu_b = row_state(rows, j, model, g_up)
-                still_pair = 0.0
-                if vertical:
-                    # the still water's part of the pair's pressure term, same from both sides
-                    sb_rho2 = still_over_rho2(x[j, dim - 1], still_depth, rho0, g_up, rho_b)
-                    still_pair = pair_pressure(sa_rho2, sb_rho2, dw_r)
                 if not (fluid_a and fluid_b):
                     # a fluid row f and a wall row w, r = x_f - x_w: the fluid's terms (the
                     # wall's too with dynamic boundaries)
@@ -321,17 +310,11 @@ def band_pass(rows, cells, model, rates, sums, t):
                                               r2, eta2, dw_r)
                     see_strain = strain and not wall_law
                     f_s = vol_w * dw_r
-                    wy = wz = 0.0
-                    if vertical:
-                        wy, wz = vertical_terms(dim, -mw * still_pair, sy, sz)
                     if fluid_a:
                         dr += d_f
                         ax += fac * sx
                         ay += fac * sy
                         az += fac * sz
-                        if vertical:
-                            ay += wy
-                            az += wz
                         if see_strain:
                             s_a = strain_add(s_a, f_s, strain_products(ux, uy, uz, sx, sy, sz))
                     else:
@@ -339,17 +322,11 @@ def band_pass(rows, cells, model, rates, sums, t):
                         acc[f, 0] += fac * sx
                         acc[f, 1] += fac * sy
                         acc[f, 2] += fac * sz
-                        if vertical:
-                            acc[f, 1] += wy
-                            acc[f, 2] += wz
                         if see_strain:
                             strain_scatter(st, si, f_s, strain_products(ux, uy, uz, sx, sy, sz))
                     wall_acc[f, 0] += fac * sx
                     wall_acc[f, 1] += fac * sy
                     wall_acc[f, 2] += fac * sz
-                    if vertical:
-                        wall_acc[f, 1] += wy
-                        wall_acc[f, 2] += wz
                     if shifting:
                         gradient_add(grad, si, vol_w * dw_r, sx, sy, sz, r2)
                     continue
@@ -378,10 +355,6 @@ def band_pass(rows, cells, model, rates, sums, t):
                     ax += fac * rx
                     ay += fac * ry
                     az += fac * rz
-                    if vertical:
-                        wy, wz = vertical_terms(dim, -mb * still_pair, ry, rz)
-                        ay += wy
-                        az += wz
                     if strain:
                         s_a = strain_add(s_a, vb * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
                     if shifting:
@@ -401,10 +374,6 @@ def band_pass(rows, cells, model, rates, sums, t):
                     acc[j, 0] += fac_b * -rx
                     acc[j, 1] += fac_b * -ry
                     acc[j, 2] += fac_b * -rz
-                    if vertical:
-                        wy, wz = vertical_terms(dim, -ma * still_pair, -ry, -rz)
-                        acc[j, 1] += wy
-                        acc[j, 2] += wz
                     if strain:
                         strain_scatter(st, sb, va * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
                     if shifting:

@@ -5,7 +5,7 @@ Every field is validated (parsph.config.check) when the object is made. Units ar
 
 from dataclasses import dataclass
 
-from ..config import ConfigError, check, param
+from ..config import check, param
 from ..kernels import NAMES as KERNELS
 
 
@@ -42,9 +42,6 @@ class Physics:
                                help="momentum: the pressure term sees p - rho0 |g| (H - z) below"
                                     " z = H, the still water's pressure, whose gradient acts"
                                     " exactly (momentum.py; 0: off)")
-    still_vertical: bool = param(False, help="with still_depth: p_s is taken out of the"
-                                 " horizontal pair terms only, the vertical ones see the"
-                                 " whole pressure (and no exact gradient acts; momentum.py)")
     delta: float = param(0.1, "-", lo=0.0, hi=1.0, help="density diffusion coefficient")
     ddt: str = param("fourtakas", choices=("none", "molteni", "fourtakas"),
                      help="density diffusion term")
@@ -66,9 +63,6 @@ class Physics:
 
     def __post_init__(self):
         check(self)
-        if self.still_vertical and self.still_depth <= 0.0:
-            raise ConfigError("parameter 'still_vertical' = True needs still_depth > 0 (the"
-                              " still water whose pressure the horizontal pair terms leave out)")
 
     @property
     def h(self):

@@ -15,15 +15,6 @@ below H. The same equation in the continuum; in the sums, the symmetric pair ter
 a disordered or sheared particle arrangement is proportional to the pressure it sees, and
 p_s is about rho0 g H where the channel's bed stress is rho0 g H sin(theta): subtracting it
 takes away the part of the error that the still water's pressure makes.
-
-With Physics.still_vertical the subtraction is made in the horizontal pair terms only: p_s
-varies along the last axis alone, so the horizontal components of grad p and grad (p - p_s)
-are the same in the continuum, while the vertical pair terms see the whole pressure and no
-exact gradient acts. The weight of the water is then carried through the particles'
-arrangement, as without the subtraction, so that a column whose particles spread is pushed
-back together; with the exact gradient a spread column is held up as well as a packed one
-(docs/validation/channel.md, "The still water's pressure and the shifted column"). Each
-pair's vertical term is the same from both sides, so momentum is conserved as before.
 """
 
 import numba as nb
@@ -62,18 +53,3 @@ def viscous_factor(mb, visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2, dw
     """Factor of r_ab in m_b 2(d+2) (nu_a+nu_b)/(rho_a+rho_b) (u_ab.r_ab)/(r^2+eta^2) grad_a W_ab;
     visc_coeff = 2(d+2)."""
     return mb * pair_viscosity(visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2, dw_r)
-
-
-@nb.njit(cache=True, inline="always")
-def still_over_rho2(z, depth, rho0, g_up, rho):
-    """p_s / rho^2 (m^5/(kg s^2)) at height z of a particle of density rho."""
-    return still_pressure(z, depth, rho0, g_up) / (rho * rho)
-
-
-@nb.njit(cache=True, inline="always")
-def vertical_terms(dim, c, ry, rz):
-    """(y, z) parts of the vertical pair term c r_ab along the last axis: (0, c rz) in 3-D,
-    (c ry, 0) in 2-D."""
-    if dim == 3:
-        return 0.0, c * rz
-    return c * ry, 0.0

@@ -51,8 +51,7 @@ Model = namedtuple("Model", [
     "cs", "strain_in_pass",  # Smagorinsky constant; strain rate from this force pass
     "mixing_depth",  # LES: depth of the bed mixing length (m; 0: the length is Cs h)
     "still_depth",  # momentum: depth of the still water whose pressure acts exactly (m; 0: off)
-    "still_vertical",  # momentum: the vertical pair terms see the whole pressure instead
-], defaults=(False,))
+])
 Rates = namedtuple("Rates", "acc drho shift nu_t wall surface")
 Carried = namedtuple("Carried", "acc drho shift")
 Sums = namedtuple("Sums", "fluid_before bounds starts window strain grad wall corr")

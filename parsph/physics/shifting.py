@@ -34,7 +34,10 @@ the surface are not what lifts it, nor is the shift's mean over a layer (taken o
 column rises as far). The shift is a descent of sum_ab V_a V_b W_ab (d/dt of it is
 2 sum_a V_a delta u_a . grad C_a <= 0), which a free surface lets fall by spreading; what
 holds the column together is its weight carried through the arrangement, which the channel's
-exact still-water gradient takes away and `still_vertical` gives back (momentum.py).
+exact still-water gradient takes away. Giving it back (the whole pressure in the vertical
+pair terms, session 16, removed) makes the arrangement resist rotation: the channel's rolls
+reverse within 0.3 s (docs/validation/channel.md, "What resists the rolls"). The shift itself
+does not resist them (tests/validation/test_channel_rolls.py).
 """
 
 import numba as nb

@@ -49,17 +49,6 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, setting, words):
     assert not out.exists()
 
 
-def test_a_meaningless_combination_exits_2(tmp_path):
-    """The channel's still_vertical says where the still water's pressure is taken out: it is
-    refused without still_pressure, naming it."""
-    out = tmp_path / "out"
-    r = parsph("channel", "--set", "still_vertical=true", "--set", "still_pressure=false",
-               "--out", str(out), cwd=tmp_path)
-    assert r.returncode == 2, r.stderr
-    assert "'still_vertical'" in r.stderr and "still_pressure" in r.stderr
-    assert not out.exists()
-
-
 def test_unknown_case_exits_2(tmp_path):
     r = parsph("no_such_case", cwd=tmp_path)
     assert r.returncode == 2

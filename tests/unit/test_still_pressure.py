@@ -1,6 +1,6 @@
 """The still water's pressure in the momentum equation (parsph/physics/momentum.py): taken
-out of every pair term with its gradient exact (still_depth), or out of the horizontal pair
-terms only with the vertical ones seeing the whole pressure (still_vertical)."""
+out of every pair term with its gradient exact (still_depth), still water is at rest on any
+particle arrangement; the whole pressure's pair terms err by the arrangement's error."""
 
 import numpy as np
 from bed import evaluate, water_over_bed
@@ -23,7 +23,7 @@ def hydrostatic_disordered():
     return rows, cells_of(cells, grid)
 
 
-def model(still_depth, still_vertical):
+def model(still_depth):
     h = 1.3 * DX
     kern = NAMES["wendland"]
     return Model(dim=3, h=h, kern=kern, sig=sigma(kern, 3, h), nu0=1e-6, rho0=1000.0, c0=20.0,
@@ -31,27 +31,24 @@ def model(still_depth, still_vertical):
                  fy=0.0, fz=0.0, ddt=DDT_NONE, delta=0.0, adami=False, wall_law=0, dx=DX,
                  p_floor=0.0, wall_sample=0.0, slab_axis=0, shift_a=0.0, shift_u=0.0,
                  renorm=False, cs=0.0, strain_in_pass=False, mixing_depth=0.0,
-                 still_depth=still_depth, still_vertical=still_vertical)
+                 still_depth=still_depth)
 
 
-def test_vertical_pair_terms_see_the_whole_pressure():
-    """On a disordered column of still water the three forms differ by the arrangement's
-    error of the pair terms; with still_vertical the horizontal accelerations are those of
-    the subtracted pressure to the bit and the vertical ones those of the whole pressure to
-    rounding (no exact gradient); the continuity rates are the same in all three."""
+def test_still_water_is_at_rest_on_a_disordered_arrangement():
+    """On a disordered column of still water (p = p_s on every row) the pair terms of the
+    subtracted pressure vanish and its exact gradient holds the weight: every fluid row's
+    acceleration is nil to rounding, where the whole pressure's pair terms err by the
+    arrangement's error (a tenth of g and more); the continuity rates are the same."""
     rows, cells = hydrostatic_disordered()
     depth = LAYERS * DX
-    whole = evaluate(rows, cells, model(0.0, False))
-    exact = evaluate(rows, cells, model(depth, False))
-    split = evaluate(rows, cells, model(depth, True))
+    whole = evaluate(rows, cells, model(0.0))
+    exact = evaluate(rows, cells, model(depth))
     fluid = rows.owned & (rows.kind == FLUID)
     bulk = fluid & (rows.x[:, 2] > 3 * DX) & (rows.x[:, 2] < (LAYERS - 3) * DX)
-    dz = np.abs(exact.acc[bulk, 2] - whole.acc[bulk, 2])
-    dxy = np.abs(exact.acc[bulk, :2] - whole.acc[bulk, :2])
-    off = np.abs(split.acc[fluid, 2] - whole.acc[fluid, 2])
-    print(f"bulk: |a_z exact - a_z whole| up to {dz.max():.3f} m/s^2, horizontal "
-          f"{dxy.max():.3f}; split against whole, vertical: {off.max():.2e} m/s^2")
-    assert dz.max() > 0.1 * G and dxy.max() > 0.1 * G  # the arrangement's error is there
-    assert np.array_equal(split.acc[fluid, :2], exact.acc[fluid, :2])
-    assert off.max() < 1e-9 * G
-    assert np.array_equal(split.drho, exact.drho) and np.array_equal(split.drho, whole.drho)
+    err_whole = np.abs(whole.acc[bulk]).max()
+    err_exact = np.abs(exact.acc[fluid]).max()
+    print(f"still water, disordered: |a| up to {err_whole:.3f} m/s^2 in the bulk with the "
+          f"whole pressure, {err_exact:.2e} m/s^2 on every fluid row with p_s taken out")
+    assert err_whole > 0.1 * G  # the arrangement's error is there
+    assert err_exact < 1e-9 * G
+    assert np.array_equal(exact.drho, whole.drho)
