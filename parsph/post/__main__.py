@@ -33,8 +33,9 @@ def main(argv=None):
                     choices=("balance", "channel", "coherence", "dam_break", "dam_break_2d",
                              "pair_stress", "rolls", "view"))
     ap.add_argument("dir")
-    ap.add_argument("--png", help="balance, view: output file (default DIR/balance.png, "
-                    "DIR/view_<time>s.png)")
+    ap.add_argument("--png", help="balance, coherence, pair_stress, rolls, view: the figure's "
+                    "file (default DIR/balance.png, coherence.png, pair_stress.png, rolls.png, "
+                    "view_<time>s.png)")
     ap.add_argument("--time", type=float, default=0.6,
                     help="view: draw the snapshot nearest this time (s; default 0.6)")
     ap.add_argument("--size", default="1600x900", help="view: image size WxH in pixels")
@@ -74,9 +75,9 @@ def main(argv=None):
             size = (f"-u'w' {rms:.3f} u_tau^2" if name == "uw" else f"{name}' {rms:.3f} u_tau")
             sys.stdout.write(f"z/H {band}: {size}, coherent fraction {f:.2f}\n")
         per = len(coherence.BANDS) * len(coherence.COMPONENTS)
-        png = coherence.figure(args.dir, runs, args.since, args.patch, until)
+        png = coherence.figure(args.dir, runs, args.since, args.patch, until, args.png)
         sys.stdout.write(f"{len(rows) // per} snapshot(s); wrote {args.dir}/"
-                         f"{coherence.csv_name(args.patch)}, {png.name}\n")
+                         f"{coherence.csv_name(args.patch)}, {png}\n")
         return 0
     if args.what == "pair_stress":
         for row in pair_stress.table(args.dir):
@@ -87,19 +88,19 @@ def main(argv=None):
                              f"{split}, viscous {viscous:+.3f} Pa, resolved -rho u'w' "
                              f"{resolved:+.3f} Pa; balance -{balance_pa:.3f} Pa\n")
         sys.stdout.write(f"wrote {args.dir}/pair_stress.csv, "
-                         f"{pair_stress.figure(args.dir, runs).name}\n")
+                         f"{pair_stress.figure(args.dir, runs, args.png)}\n")
         return 0
     if args.what == "rolls":
         try:
             rows = rolls.table(args.dir)
-            png = rolls.figure(args.dir, runs)
+            png = rolls.figure(args.dir, runs, args.png)
         except FileNotFoundError as e:
             sys.stderr.write(f"python -m parsph.post rolls: {e}\n")
             return 2
         for t, aw, av, fw, fv in rows:
             sys.stdout.write(f"t = {t:7.3f} s: w {aw:+.3f} u_tau ({fw:+.3f} of the start's), "
                              f"v {av:+.3f} u_tau ({fv:+.3f})\n")
-        sys.stdout.write(f"wrote {args.dir}/rolls.csv, {png.name}\n")
+        sys.stdout.write(f"wrote {args.dir}/rolls.csv, {png}\n")
         return 0
     if args.what == "view":
         width, height = (int(v) for v in args.size.lower().split("x"))

@@ -140,10 +140,10 @@ def summary(rows):
     return out
 
 
-def figure(out_dir, runs=None, since=0.0, patch=4, until=math.inf):
+def figure(out_dir, runs=None, since=0.0, patch=4, until=math.inf, png=None):
     """DIR/coherence.png: per band, the rms of u' and w' over u_tau and their coherent
     parts (rms sqrt(f)) over time, of DIR and of every run in `runs` ({label: dir}, each
-    with its snapshots or coherence.csv)."""
+    with its snapshots or coherence.csv); or to the file `png`."""
     out_dir = Path(out_dir)
     plt, fig, axes, dirs = row_of_panels(out_dir, runs, len(BANDS))
     for label, d, colour in dirs:
@@ -159,4 +159,4 @@ def figure(out_dir, runs=None, since=0.0, patch=4, until=math.inf):
                         label=f"{label}: {name}', coherent part")
     for ax, (lo, hi) in zip(axes, BANDS):
         ax.set_title(f"{lo:g} < z/H < {hi:g}")
-    return finish(plt, fig, axes, "rms / u_tau", out_dir / "coherence.png")
+    return finish(plt, fig, axes, "rms / u_tau", Path(png or out_dir / "coherence.png"))

@@ -144,10 +144,10 @@ def table(out_dir):
     return rows
 
 
-def figure(out_dir, runs=None):
+def figure(out_dir, runs=None, png=None):
     """DIR/pair_stress.png: the pressure and viscous parts over time at each plane, of DIR
     and of every run in `runs` ({label: dir}, each with its pair_stress.csv or snapshots),
-    against the balance -rho u_tau^2 (1 - z/H)."""
+    against the balance -rho u_tau^2 (1 - z/H); or to the file `png`."""
     out_dir = Path(out_dir)
     plt, fig, axes, dirs = row_of_panels(out_dir, runs, len(PLANES))
     for label, d, colour in dirs:
@@ -161,4 +161,4 @@ def figure(out_dir, runs=None):
                    label="-rho u_tau^2 (1 - z/H)")
         ax.set_title(f"z/H = {frac:g}")
     return finish(plt, fig, axes, "streamwise force on the water above, per bed area [Pa]",
-                  out_dir / "pair_stress.png")
+                  Path(png or out_dir / "pair_stress.png"))

@@ -80,9 +80,9 @@ def table(out_dir):
     raise FileNotFoundError(f"{out_dir}: no snapshots and no rolls.csv")
 
 
-def figure(out_dir, runs=None):
+def figure(out_dir, runs=None, png=None):
     """DIR/rolls.png: the w and v amplitudes over the start's against time, DIR's and those
-    of the runs in `runs` ({label: dir})."""
+    of the runs in `runs` ({label: dir}); or to the file `png`."""
     out_dir = Path(out_dir)
     plt, fig, axes, dirs = row_of_panels(out_dir, runs, 2)
     for label, d, colour in dirs:
@@ -92,4 +92,4 @@ def figure(out_dir, runs=None):
     for ax, name in zip(axes, ("w", "v")):
         ax.axhline(0.0, color="0.6", lw=0.5)
         ax.set_title(f"the rolls' {name}, x-mean on its start-up shape")
-    return finish(plt, fig, axes, "amplitude / the start's", out_dir / "rolls.png")
+    return finish(plt, fig, axes, "amplitude / the start's", Path(png or out_dir / "rolls.png"))

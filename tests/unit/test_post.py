@@ -122,6 +122,8 @@ def test_rolls_table_and_figure(tmp_path):
     assert abs(aw + 0.5) < 0.005 and abs(av - 0.125) < 0.002  # A u_tau / 2 and / 8
     assert len(rows) >= 2 and all(0.9 < r[3] < 1.1 for r in rows)
     assert rolls.figure(out, {"again": out}).stat().st_size > 1000
+    assert rolls.figure(out, png=tmp_path / "r.png") == tmp_path / "r.png"
+    assert (tmp_path / "r.png").stat().st_size > 1000
     shutil.rmtree(out / "snapshots")
     assert rolls.table(out) == rows
 
