@@ -5,7 +5,7 @@
 The channel's `perturbation` (cases/channel.py) adds streamwise rolls of amplitude A u_tau,
 k = 2 pairs across the span, whose mean along x is
 
-    w = -(A u_tau / 2) cos(4 pi y / Ly) sin^2(pi z / H),
+    w = -(A u_tau H / (2 Ly)) cos(4 pi y / Ly) sin^2(pi z / H),
     v =  (A u_tau / 8) sin(4 pi y / Ly) sin(2 pi z / H).
 
 For every snapshot the fluid's w and v (rows with 0 < z < H) are projected on these shapes
@@ -48,6 +48,12 @@ def amplitudes(x, v, ly, depth):
             float(np.sum(v[inside, 1] * gv) / np.sum(gv * gv)))
 
 
+def start_amplitudes(a, ly):
+    """The start's (w, v) amplitudes (m/s) of rolls of amplitude a (m/s; the case's
+    perturbation times u_tau) in a span of ly depths."""
+    return -0.5 * a / ly, a / (4.0 * PAIRS)
+
+
 def snapshot_row(path):
     """A row of COLUMNS for one snapshot of a channel run (nan ratios without rolls)."""
     d = load(path)
@@ -57,7 +63,7 @@ def snapshot_row(path):
     fluid = d["kind"] == 0
     aw, av = amplitudes(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth, depth)
     a = case["perturbation"] * u_tau
-    start_w, start_v = -0.5 * a, a / (4.0 * PAIRS)
+    start_w, start_v = start_amplitudes(a, case["ly"])
     return (float(d["attrs"]["time"]), aw / u_tau, av / u_tau,
             aw / start_w if a > 0 else math.nan, av / start_v if a > 0 else math.nan)
 

@@ -2,12 +2,14 @@
 faces, the channel's profiles and its start-up rolls."""
 
 import json
+import math
 import shutil
 
 import numpy as np
 
 from parsph import api
 from parsph import case as case_mod
+from parsph.config import from_dict
 from parsph.io import load
 from parsph.post import balance, dam_break, dam_break_2d
 
@@ -126,6 +128,15 @@ def test_rolls_table_and_figure(tmp_path):
     assert (tmp_path / "r.png").stat().st_size > 1000
     shutil.rmtree(out / "snapshots")
     assert rolls.table(out) == rows
+    # the start's amplitudes in a wider span: w scales as H / Ly, v does not
+    cls = case_mod.load("channel")
+    wide = cls(from_dict(cls.Params, dict(dx=0.1 / 12, lx=1.0, ly=2.0, perturbation=1.0)))
+    start = wide.particles()
+    fluid = start.kind == 0
+    u_tau = math.sqrt(9.81 * 0.1 * 1e-3)  # the case's default depth and slope
+    aw, av = rolls.amplitudes(start.x[fluid], start.v[fluid], 0.2, 0.1)
+    sw, sv = rolls.start_amplitudes(u_tau, 2.0)
+    assert abs(aw / sw - 1.0) < 0.01 and abs(av / sv - 1.0) < 0.01, (aw / sw, av / sv)
 
 
 def test_dam_break_2d_front_against_martin_moyce(tmp_path):
