@@ -41,8 +41,8 @@ def main(argv=None):
     ap.add_argument("--size", default="1600x900", help="view: image size WxH in pixels")
     ap.add_argument("--data", default=str(dam_break.DATA), help="dam_break: measured series")
     ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
-                    help="dam_break, dam_break_2d, channel, pair_stress, coherence, rolls: another "
-                    "run to draw in the same figures")
+                    help="dam_break, dam_break_2d, channel, pair_stress, coherence, rolls: "
+                    "another run to draw in the same figures")
     ap.add_argument("--t-min", type=float, default=0.0, help="dam_break: start of the time axes (s)")
     ap.add_argument("--since", type=float, default=0.0,
                     help="coherence: the snapshots from this time on (s)")
