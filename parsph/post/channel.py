@@ -50,11 +50,17 @@ TARGETS = {"wall_stress_rel": 0.03, "u_plus_rel": 0.10, "intensity_rel": 0.20}
 G = 9.81
 
 
+def friction_velocity(p):
+    """u_tau = sqrt(g H sin(theta)) (m/s) of a channel run's case parameters (the dict its
+    files store)."""
+    return math.sqrt(G * p["depth"] * math.sin(math.radians(p["slope"])))
+
+
 def case_scales(attrs):
     """(H, u_tau, nu, Lx, dx) of the run, from the parameters stored in statistics.h5."""
     p = json.loads(attrs["parameters"])["case"]
     h = p["depth"]
-    u_tau = math.sqrt(G * h * math.sin(math.radians(p["slope"])))
+    u_tau = friction_velocity(p)
     return h, u_tau, u_tau * h / p["re_tau"], p["lx"] * h, p["dx"]
 
 

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import load
+from .channel import friction_velocity
 from .pair_stress import layer_index, layer_means
 from .panels import finish, row_of_panels
 
@@ -85,7 +86,7 @@ def snapshot_rows(path, patch=4):
     d = load(path)
     case = d["attrs"]["parameters"]["case"]
     depth, dx = case["depth"], case["dx"]
-    u_tau = math.sqrt(9.81 * depth * math.sin(math.radians(case["slope"])))
+    u_tau = friction_velocity(case)
     fluid = d["kind"] == 0
     x, v = d["position"][fluid], d["velocity"][fluid]
     rows = []

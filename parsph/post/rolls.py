@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import load
+from .channel import friction_velocity
 from .panels import finish, row_of_panels
 
 COLUMNS = ("time [s]", "w amplitude/u_tau [-]", "v amplitude/u_tau [-]",
@@ -59,7 +60,7 @@ def snapshot_row(path):
     d = load(path)
     case = d["attrs"]["parameters"]["case"]
     depth = case["depth"]
-    u_tau = math.sqrt(9.81 * depth * math.sin(math.radians(case["slope"])))
+    u_tau = friction_velocity(case)
     fluid = d["kind"] == 0
     aw, av = amplitudes(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth, depth)
     a = case["perturbation"] * u_tau

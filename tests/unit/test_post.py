@@ -1,8 +1,8 @@
 """Figures from output directories: dam break and 2-D collapse against the experiments, slab
 faces, the channel's profiles and its start-up rolls."""
 
+import dataclasses
 import json
-import math
 import shutil
 
 import numpy as np
@@ -113,7 +113,7 @@ def test_channel_figures_and_metrics(tmp_path):
 def test_rolls_table_and_figure(tmp_path):
     """The rolls' amplitudes are the case's at the start (1 of the start's), their table and
     figure are written, and the table is read back once the snapshots are gone."""
-    from parsph.post import rolls
+    from parsph.post import channel, rolls
     out = tmp_path / "ch"
     api.run("channel", out, max_steps=20, output_every=0.002, dx=0.1 / 12, lx=1.0, ly=1.0,
             perturbation=1.0, stats_start=10.0)
@@ -133,7 +133,7 @@ def test_rolls_table_and_figure(tmp_path):
     wide = cls(from_dict(cls.Params, dict(dx=0.1 / 12, lx=1.0, ly=2.0, perturbation=1.0)))
     start = wide.particles()
     fluid = start.kind == 0
-    u_tau = math.sqrt(9.81 * 0.1 * 1e-3)  # the case's default depth and slope
+    u_tau = channel.friction_velocity(dataclasses.asdict(wide.p))
     aw, av = rolls.amplitudes(start.x[fluid], start.v[fluid], 0.2, 0.1)
     sw, sv = rolls.start_amplitudes(u_tau, 2.0)
     assert abs(aw / sw - 1.0) < 0.01 and abs(av / sv - 1.0) < 0.01, (aw / sw, av / sv)
