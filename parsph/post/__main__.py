@@ -97,9 +97,10 @@ def main(argv=None):
         except FileNotFoundError as e:
             sys.stderr.write(f"python -m parsph.post rolls: {e}\n")
             return 2
-        for t, aw, av, fw, fv in rows:
-            sys.stdout.write(f"t = {t:7.3f} s: w {aw:+.3f} u_tau ({fw:+.3f} of the start's), "
-                             f"v {av:+.3f} u_tau ({fv:+.3f})\n")
+        for t, aw, av, fw, fv, free_w, free_v, drift in rows:
+            sys.stdout.write(f"t = {t:7.3f} s: w {aw:+.3f} u_tau ({fw:+.3f} of the start's; "
+                             f"{free_w:.3f} at any phase, drift {drift:+.3f} wavelengths), "
+                             f"v {av:+.3f} u_tau ({fv:+.3f}; {free_v:.3f})\n")
         sys.stdout.write(f"wrote {args.dir}/rolls.csv, {png}\n")
         return 0
     if args.what == "view":

@@ -11,7 +11,12 @@ k = 2 pairs across the span, whose mean along x is
 For every snapshot the fluid's w and v (rows with 0 < z < H) are projected on these shapes
 (least squares: sum q g / sum g^2) and divided by the start's amplitudes: 1 at t = 0, and
 in water that only the viscosities resist about exp(-(nu + nu_T) k^2 t), with
-k^2 = (4 pi / Ly)^2 + (pi / H)^2 = 1.7e4 m^-2 for Ly = H = 0.1 m.
+k^2 = (4 pi / Ly)^2 + (pi / H)^2 = 1.7e4 m^-2 for Ly = H = 0.1 m. The projection is tied to
+the start's spanwise phase: rolls that drift across the span by a quarter of their
+wavelength Ly / 2 project to nothing. So the same shapes are also fitted with a free phase
+(cos and sin of 4 pi y / Ly together): that amplitude over the start's, and the drift of the
+w pattern in wavelengths (0.5: the pattern turned over or moved by half a wavelength; the
+signed projection tells which).
 A pressure term whose error depends on the particles' arrangement makes the water resist
 being turned over like an elastic solid: the rolls reverse within a third of a second
 (docs/validation/channel.md, "What resists the rolls"). Written to DIR/rolls.csv (time,
@@ -29,7 +34,8 @@ from .channel import friction_velocity
 from .panels import finish, row_of_panels
 
 COLUMNS = ("time [s]", "w amplitude/u_tau [-]", "v amplitude/u_tau [-]",
-           "w over start [-]", "v over start [-]")
+           "w over start [-]", "v over start [-]", "w any phase over start [-]",
+           "v any phase over start [-]", "w drift [wavelengths]")
 PAIRS = 2  # roll pairs across the span, as cases/channel.py makes them
 
 
@@ -49,6 +55,22 @@ def amplitudes(x, v, ly, depth):
             float(np.sum(v[inside, 1] * gv) / np.sum(gv * gv)))
 
 
+def free_phase(x, v, ly, depth, start_w, start_v):
+    """(w, v) amplitudes over the start's (start_w, start_v, m/s) of the fluid rows at x with
+    velocities v on the rolls' shapes at any spanwise phase, and the w pattern's drift across
+    the span (wavelengths Ly / PAIRS, in [-0.5, 0.5])."""
+    inside = (x[:, 2] > 0.0) & (x[:, 2] < depth)
+    y, z = x[inside, 1], x[inside, 2]
+    ay = 2.0 * math.pi * PAIRS / ly
+    c, s = np.cos(ay * y), np.sin(ay * y)
+    fw, fv = np.sin(math.pi * z / depth) ** 2, np.sin(2.0 * math.pi * z / depth)
+    (wc, ws), *_ = np.linalg.lstsq(np.column_stack([c * fw, s * fw]), v[inside, 2], rcond=None)
+    (vs, vc), *_ = np.linalg.lstsq(np.column_stack([s * fv, c * fv]), v[inside, 1], rcond=None)
+    w_rel = complex(wc, ws) / start_w  # a drift y0 turns cos(ay y) into cos(ay (y - y0))
+    return (abs(w_rel), abs(complex(vs, -vc) / start_v),
+            math.atan2(w_rel.imag, w_rel.real) / (2.0 * math.pi))
+
+
 def start_amplitudes(a, ly):
     """The start's (w, v) amplitudes (m/s) of rolls of amplitude a (m/s; the case's
     perturbation times u_tau) in a span of ly depths."""
@@ -65,8 +87,13 @@ def snapshot_row(path):
     aw, av = amplitudes(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth, depth)
     a = case["perturbation"] * u_tau
     start_w, start_v = start_amplitudes(a, case["ly"])
+    if a > 0:
+        free = free_phase(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth,
+                          depth, start_w, start_v)
+    else:
+        free = (math.nan,) * 3
     return (float(d["attrs"]["time"]), aw / u_tau, av / u_tau,
-            aw / start_w if a > 0 else math.nan, av / start_v if a > 0 else math.nan)
+            aw / start_w if a > 0 else math.nan, av / start_v if a > 0 else math.nan) + free
 
 
 def table(out_dir):
@@ -81,9 +108,10 @@ def table(out_dir):
             f.write(",".join(COLUMNS) + "\n")
             f.writelines(",".join(repr(v) for v in r) + "\n" for r in rows)
         return rows
-    if csv.exists():
-        return [tuple(float(v) for v in line.split(","))
+    if csv.exists():  # tables of session 17 have the first five columns only
+        rows = [tuple(float(v) for v in line.split(","))
                 for line in csv.read_text().splitlines()[1:]]
+        return [r + (math.nan,) * (len(COLUMNS) - len(r)) for r in rows]
     raise FileNotFoundError(f"{out_dir}: no snapshots and no rolls.csv")
 
 
@@ -96,7 +124,8 @@ def figure(out_dir, runs=None, png=None):
         rows = np.array(table(d))
         for ax, col in zip(axes, (3, 4)):
             ax.plot(rows[:, 0], rows[:, col], color=colour, label=label)
+            ax.plot(rows[:, 0], rows[:, col + 2], color=colour, ls=":")
     for ax, name in zip(axes, ("w", "v")):
         ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_title(f"the rolls' {name}, x-mean on its start-up shape")
+        ax.set_title(f"the rolls' {name}, x-mean on its start-up shape (dotted: any phase)")
     return finish(plt, fig, axes, "amplitude / the start's", Path(png or out_dir / "rolls.png"))

@@ -118,9 +118,11 @@ def test_rolls_table_and_figure(tmp_path):
     api.run("channel", out, max_steps=20, output_every=0.002, dx=0.1 / 12, lx=1.0, ly=1.0,
             perturbation=1.0, stats_start=10.0)
     rows = rolls.table(out)
-    t0, aw, av, fw, fv = rows[0]
-    print(f"t = 0: w {aw:.4f} u_tau ({fw:.4f}), v {av:.4f} u_tau ({fv:.4f})")
+    t0, aw, av, fw, fv, free_w, free_v, drift = rows[0]
+    print(f"t = 0: w {aw:.4f} u_tau ({fw:.4f}; {free_w:.4f} at any phase, drift {drift:.4f}), "
+          f"v {av:.4f} u_tau ({fv:.4f}; {free_v:.4f})")
     assert t0 == 0.0 and abs(fw - 1.0) < 0.01 and abs(fv - 1.0) < 0.01
+    assert abs(free_w - 1.0) < 0.01 and abs(free_v - 1.0) < 0.01 and abs(drift) < 0.01
     assert abs(aw + 0.5) < 0.005 and abs(av - 0.125) < 0.002  # A u_tau / 2 and / 8
     assert len(rows) >= 2 and all(0.9 < r[3] < 1.1 for r in rows)
     assert rolls.figure(out, {"again": out}).stat().st_size > 1000
@@ -137,6 +139,17 @@ def test_rolls_table_and_figure(tmp_path):
     aw, av = rolls.amplitudes(start.x[fluid], start.v[fluid], 0.2, 0.1)
     sw, sv = rolls.start_amplitudes(u_tau, 2.0)
     assert abs(aw / sw - 1.0) < 0.01 and abs(av / sv - 1.0) < 0.01, (aw / sw, av / sv)
+    # the same rolls moved across the span by a quarter and by half of their wavelength
+    # (Ly / 2): the start's projection reads 0 and -1, the free phase 1 at drift 0.25, 0.5
+    for quarters, signed in ((1, 0.0), (2, -1.0)):
+        moved = start.x[fluid] + [0.0, quarters * 0.2 / 8, 0.0]
+        aw, av = rolls.amplitudes(moved, start.v[fluid], 0.2, 0.1)
+        free_w, free_v, drift = rolls.free_phase(moved, start.v[fluid], 0.2, 0.1, sw, sv)
+        print(f"moved by {quarters}/4 of a wavelength: w {aw / sw:+.4f} of the start's, "
+              f"{free_w:.4f} at any phase, drift {drift:+.4f}; v {av / sv:+.4f}, {free_v:.4f}")
+        assert abs(aw / sw - signed) < 0.01 and abs(av / sv - signed) < 0.01
+        assert abs(free_w - 1.0) < 0.01 and abs(free_v - 1.0) < 0.01
+        assert abs(abs(drift) - quarters / 4) < 0.01
 
 
 def test_dam_break_2d_front_against_martin_moyce(tmp_path):
