@@ -39,9 +39,19 @@ rates.wall gets the acceleration of every fluid row by the walls: their pressure
 viscous terms and the wall function's stress. Along a flat bed, summed over the fluid, it
 is the wall stress times the bed's area over rho (statistics.py): what balances the
 driving force in a momentum budget of the layer.
+
+Compiled for its switches: the model's fields that select code (dimension, kernel, density
+diffusion, boundary, wall-law mode, strain rate in the pass, shifting, renormalisation;
+`switches`) are constants of the compiled pass, one compilation for each set that a process
+meets (cached on disk by Numba like the other kernels), so that the code of the options
+that are off is gone from the pair loop: the force pass of the dam break at dx = 0.04 is
+9 % faster (docs/performance.md). Results keep their bits across ranks and threads (every
+rank and band runs the same compiled pass); against a pass with run-time switches they
+differ in the last bits, where a product that a dead branch shared is now fused into an FMA.
 """
 
 import math
+import types
 
 import numba as nb
 
@@ -88,7 +98,8 @@ def force_evaluation(rows, cells, model, rates, fluid_before=None, bands=None):
     if fluid_before is None:
         fluid_before = fluid_prefix(rows.kind)
     bands = nb.get_num_threads() if bands is None else bands
-    force_pass(rows, cells, model, rates, pair_sums(model, cells, rows.kind, fluid_before, bands))
+    force_pass_for(model)(rows, cells, model, rates,
+                          pair_sums(model, cells, rows.kind, fluid_before, bands))
 
 
 @nb.njit(cache=True, inline="always")
@@ -116,341 +127,378 @@ def corrected(corr, i, rx, ry, rz, renorm):
             l02 * rx + l12 * ry + l22 * rz)
 
 
-@nb.njit(cache=True, parallel=True)
-def force_pass(rows, cells, model, rates, sums):
-    """rates of every owned row from the pairs it is in (records.py: Rows, Cells, Model,
-    Rates, Sums), a band of rows for each thread."""
-    for t in nb.prange(sums.bounds.shape[0] - 1):
-        band_pass(rows, cells, model, rates, sums, t)
+_PASSES = {}  # this process's force passes, by their switches
+# the name by which a force pass's loop over the threads calls its band pass: force_pass_for
+# gives each loop globals in which it is that pass's own
+band_pass = None
 
 
-@nb.njit(cache=True, fastmath=PAIR_MATH)
-def band_pass(rows, cells, model, rates, sums, t):
-    """The rates of the rows [lo, hi) of band t. Its walk starts at the first row that can
-    be a neighbour of the band: the rows before lo give the band's rows only their side of
-    their pairs (in the order of the rows, as the rows in the band do after them), the rows
-    of the band both sides, except to the rows after hi, which take their own side in their
-    band. Each side of a pair is the same code whichever band walks it, so the results keep
-    their bits on any number of bands."""
-    x = rows.x
-    v = rows.v
-    vw = rows.vw
-    rho = rows.rho
-    mass = rows.mass
-    kind = rows.kind
-    owned = rows.owned
-    cell = cells.cell
-    ranges = cells.ranges
-    acc = rates.acc
-    drho = rates.drho
-    shift = rates.shift
-    surface = rates.surface
-    surface_old = rows.surface  # the free-surface flags of the last evaluation
-    nu_t_next = rates.nu_t
-    wall_acc = rates.wall
-    fluid_before = sums.fluid_before
-    lo = sums.bounds[t]
-    hi = sums.bounds[t + 1]
-    base = t * sums.window  # the band's ring
-    mask = sums.window - 1
-    st = sums.strain
-    grad = sums.grad
-    wsum = sums.wall
-    corr = sums.corr
-    dim = model.dim
-    h = model.h
-    kern = model.kern
-    sig = model.sig
-    nu0 = model.nu0
-    c0 = model.c0
-    rho0 = model.rho0
-    b = model.b
-    gamma = model.gamma
-    gx = model.gx
-    gy = model.gy
-    gz = model.gz
-    ddt = model.ddt
-    adami = model.adami
-    wall_law = model.wall_law
-    strain = model.strain_in_pass
-    still_depth = model.still_depth
-    g_up = gz if dim == 3 else gy  # gravity along the last axis (z in 3-D, y in 2-D)
-    r2max = 4.0 * h * h
-    eta2 = 0.01 * h * h
-    visc_coeff = 2.0 * (dim + 2)
-    ddt_coeff = 2.0 * model.delta * h * c0
-    renorm = model.renorm
-    shift_a = model.shift_a
-    shift_u = model.shift_u
-    shifting = shift_a > 0.0
-    wall_sample = model.wall_sample
-    dx = model.dx
-    mixing_depth = model.mixing_depth
-    lc2 = (model.cs * h) * (model.cs * h)
-    for a in range(lo, hi):
-        # each row's rates start from its body forces
-        acc[a, 0] = 0.0
-        acc[a, 1] = 0.0
-        acc[a, 2] = 0.0
-        drho[a] = 0.0
-        wall_acc[a, 0] = 0.0
-        wall_acc[a, 1] = 0.0
-        wall_acc[a, 2] = 0.0
-        if kind[a] != FLUID:
-            continue
-        i = fluid_before[a]
-        ax = gx + model.fx
-        ay = gy + model.fy
-        az = gz + model.fz
-        if still_depth > 0.0 and x[a, dim - 1] < still_depth:
-            # the still water's pressure gradient, exactly: -(1/rho) d p_still / dz
-            if dim == 3:
-                az -= rho0 / rho[a] * g_up
-            else:
-                ay -= rho0 / rho[a] * g_up
-        acc[a, 0] = ax
-        acc[a, 1] = ay
-        acc[a, 2] = az
-        if renorm:
-            l00, l01, l02, l11, l12, l22 = correction_matrix(x, rho, mass, ranges, cell[a], a, h,
-                                                             kern, sig, dim)
-            corr[i, 0] = l00
-            corr[i, 1] = l01
-            corr[i, 2] = l02
-            corr[i, 3] = l11
-            corr[i, 4] = l12
-            corr[i, 5] = l22
-    for a in range(sums.starts[t], hi):
-        c = cell[a]
-        fluid_a = kind[a] == FLUID
-        own = a >= lo  # a row of the band (its side of its pairs is taken here)
-        first = a + 1 if own else lo
-        if not fluid_a:
-            wet = 0
-            for k in range(9):
-                j0 = max(ranges[c, k, 0], first)
-                j1 = ranges[c, k, 1] if own else min(ranges[c, k, 1], hi)
-                if j1 > j0:
-                    wet += fluid_before[j1] - fluid_before[j0]
-            if wet == 0:
+def switches(model):
+    """The fields of the Model record that select code in the force pass, as Python values:
+    the constants its compiled code is specialised on."""
+    return (int(model.dim), int(model.kern), int(model.ddt), bool(model.adami),
+            int(model.wall_law), bool(model.strain_in_pass), bool(model.shift_a > 0.0),
+            bool(model.renorm))
+
+
+def force_pass_for(model):
+    """The force pass force_pass(rows, cells, model, rates, sums) for the model's switches:
+    rates of every owned row from the pairs it is in (records.py: Rows, Cells, Model, Rates,
+    Sums), a band of rows for each thread."""
+    key = switches(model)
+    if key not in _PASSES:
+        band = _band_pass_for(*key)
+        # The threads' loop reaches its band pass as a global of its own: a closure over
+        # the dispatcher would put the dispatcher's pickle, which differs in every process,
+        # into the key of Numba's disk cache, and the loop would compile in every process.
+        # Its closure over the switches gives each set of switches its own cache entry.
+        template = _threads_loop(*key)
+        loop = types.FunctionType(template.__code__, dict(globals(), band_pass=band),
+                                  template.__name__, None, template.__closure__)
+        _PASSES[key] = nb.njit(cache=True, parallel=True)(loop)
+    return _PASSES[key]
+
+
+def _threads_loop(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
+    def force_pass(rows, cells, model, rates, sums):
+        (DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM)  # the closure: the cache key
+        for t in nb.prange(sums.bounds.shape[0] - 1):
+            band_pass(rows, cells, model, rates, sums, t)
+
+    return force_pass
+
+
+def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
+    """The band pass with these switches (see `switches`) as constants."""
+    @nb.njit(cache=True, fastmath=PAIR_MATH)
+    def band_pass(rows, cells, model, rates, sums, t):
+        """The rates of the rows [lo, hi) of band t. Its walk starts at the first row that can
+        be a neighbour of the band: the rows before lo give the band's rows only their side of
+        their pairs (in the order of the rows, as the rows in the band do after them), the rows
+        of the band both sides, except to the rows after hi, which take their own side in their
+        band. Each side of a pair is the same code whichever band walks it, so the results keep
+        their bits on any number of bands."""
+        x = rows.x
+        v = rows.v
+        vw = rows.vw
+        rho = rows.rho
+        mass = rows.mass
+        kind = rows.kind
+        owned = rows.owned
+        cell = cells.cell
+        ranges = cells.ranges
+        acc = rates.acc
+        drho = rates.drho
+        shift = rates.shift
+        surface = rates.surface
+        surface_old = rows.surface  # the free-surface flags of the last evaluation
+        nu_t_next = rates.nu_t
+        wall_acc = rates.wall
+        fluid_before = sums.fluid_before
+        lo = sums.bounds[t]
+        hi = sums.bounds[t + 1]
+        base = t * sums.window  # the band's ring
+        mask = sums.window - 1
+        st = sums.strain
+        grad = sums.grad
+        wsum = sums.wall
+        corr = sums.corr
+        dim = DIM
+        h = model.h
+        kern = KERN
+        sig = model.sig
+        nu0 = model.nu0
+        c0 = model.c0
+        rho0 = model.rho0
+        b = model.b
+        gamma = model.gamma
+        gx = model.gx
+        gy = model.gy
+        gz = model.gz
+        ddt = DDT
+        adami = ADAMI
+        wall_law = WALL_LAW
+        strain = STRAIN
+        still_depth = model.still_depth
+        g_up = gz if dim == 3 else gy  # gravity along the last axis (z in 3-D, y in 2-D)
+        r2max = 4.0 * h * h
+        eta2 = 0.01 * h * h
+        visc_coeff = 2.0 * (dim + 2)
+        ddt_coeff = 2.0 * model.delta * h * c0
+        renorm = RENORM
+        shift_a = model.shift_a
+        shift_u = model.shift_u
+        shifting = SHIFTING
+        wall_sample = model.wall_sample
+        dx = model.dx
+        mixing_depth = model.mixing_depth
+        lc2 = (model.cs * h) * (model.cs * h)
+        for a in range(lo, hi):
+            # each row's rates start from its body forces
+            acc[a, 0] = 0.0
+            acc[a, 1] = 0.0
+            acc[a, 2] = 0.0
+            drho[a] = 0.0
+            wall_acc[a, 0] = 0.0
+            wall_acc[a, 1] = 0.0
+            wall_acc[a, 2] = 0.0
+            if kind[a] != FLUID:
                 continue
-        ia = fluid_before[a]
-        sa = base + (ia & mask)  # the row's slot in the band's rings
-        rho_a, ma, va, pa_rho2, nu_a = row_state(rows, a, model, g_up)
-        # row a's sums so far (from the rows before it), carried on in registers
-        ax = acc[a, 0] if own else 0.0
-        ay = acc[a, 1] if own else 0.0
-        az = acc[a, 2] if own else 0.0
-        dr = drho[a] if own else 0.0
-        s_a = strain_row(st, sa) if strain and fluid_a and own else STRAIN_ZERO
-        for k in range(9):
-            j1 = ranges[c, k, 1] if own else min(ranges[c, k, 1], hi)
-            for j in range(max(ranges[c, k, 0], first), j1):
-                fluid_b = kind[j] == FLUID
-                if not (fluid_a or fluid_b) or not (owned[a] or owned[j]):
-                    continue
-                rx, ry, rz, r2 = separation(x, a, j)
-                if r2 >= r2max or r2 == 0.0:
-                    continue
-                other = j < hi  # j's side is taken here too
-                r = math.sqrt(r2)
-                dwv = dw(r, h, kern, sig)
-                dw_r = dwv / r
-                ib = fluid_before[j]
-                sb = base + (ib & mask)
-                rho_b, mb, vb, pb_rho2, nu_b = row_state(rows, j, model, g_up)
-                if not (fluid_a and fluid_b):
-                    # a fluid row f and a wall row w, r = x_f - x_w: the fluid's terms (the
-                    # wall's too with dynamic boundaries)
-                    if fluid_a:
-                        f, w, i, si, sx, sy, sz = a, j, ia, sa, rx, ry, rz
-                        rho_f, pf_rho2, nu_f, m_f = rho_a, pa_rho2, nu_a, ma
-                        rho_w, pw_rho2, nu_w, mw, vol_w = rho_b, pb_rho2, nu_b, mb, vb
-                        take_f, take_w = own, other
-                    else:
-                        f, w, i, si, sx, sy, sz = j, a, ib, sb, -rx, -ry, -rz
-                        rho_f, pf_rho2, nu_f, m_f = rho_b, pb_rho2, nu_b, mb
-                        rho_w, pw_rho2, nu_w, mw, vol_w = rho_a, pa_rho2, nu_a, ma, va
-                        take_f, take_w = other, own
-                    if take_w and not adami:
-                        d_w = divergence_term(m_f, v[w, 0] - v[f, 0], v[w, 1] - v[f, 1],
-                                              v[w, 2] - v[f, 2], -sx, -sy, -sz, dw_r)
-                        if fluid_a:
-                            drho[w] += d_w
-                        else:
-                            dr += d_w
-                    if not take_f:
-                        continue
-                    cx, cy, cz = corrected(corr, i, sx, sy, sz, renorm)
-                    d_f = divergence_term(mw, v[f, 0] - v[w, 0], v[f, 1] - v[w, 1],
-                                          v[f, 2] - v[w, 2], cx, cy, cz, dw_r)
-                    fac = pressure_factor(mw, pf_rho2, pw_rho2, dw_r)
-                    ubx, uby, ubz = seen_velocity(v, vw, w, adami)
-                    ux = v[f, 0] - ubx
-                    uy = v[f, 1] - uby
-                    uz = v[f, 2] - ubz
-                    udotr = ux * sx + uy * sy + uz * sz
-                    if wall_law:
-                        # grad psi, the solid fraction's gradient; the log law sets the wall
-                        # stress after the sweep
-                        wsum[si, 0] += vol_w * dw_r * sx
-                        wsum[si, 1] += vol_w * dw_r * sy
-                        wsum[si, 2] += vol_w * dw_r * sz
-                        wsum[si, 3] = min(wsum[si, 3], r)
-                        if wall_law == WALL_LAW_NORMAL_VISCOSITY:
-                            # the wall's viscous force, of which only its wall-normal part is
-                            # kept (after the sweep, once the normal is known)
-                            fv = viscous_factor(mw, visc_coeff, nu_f, nu_w, rho_f, rho_w, udotr,
-                                                r2, eta2, dw_r)
-                            wsum[si, 4] += fv * sx
-                            wsum[si, 5] += fv * sy
-                            wsum[si, 6] += fv * sz
-                    else:
-                        fac += viscous_factor(mw, visc_coeff, nu_f, nu_w, rho_f, rho_w, udotr,
-                                              r2, eta2, dw_r)
-                    see_strain = strain and not wall_law
-                    f_s = vol_w * dw_r
-                    if fluid_a:
-                        dr += d_f
-                        ax += fac * sx
-                        ay += fac * sy
-                        az += fac * sz
-                        if see_strain:
-                            s_a = strain_add(s_a, f_s, strain_products(ux, uy, uz, sx, sy, sz))
-                    else:
-                        drho[f] += d_f
-                        acc[f, 0] += fac * sx
-                        acc[f, 1] += fac * sy
-                        acc[f, 2] += fac * sz
-                        if see_strain:
-                            strain_scatter(st, si, f_s, strain_products(ux, uy, uz, sx, sy, sz))
-                    wall_acc[f, 0] += fac * sx
-                    wall_acc[f, 1] += fac * sy
-                    wall_acc[f, 2] += fac * sz
-                    if shifting:
-                        gradient_add(grad, si, vol_w * dw_r, sx, sy, sz, r2)
-                    continue
-                # two fluid particles: what is the same from both sides once (r_ba = -r_ab,
-                # u_ba = -u_ab exactly), then each side's terms
-                ux = v[a, 0] - v[j, 0]
-                uy = v[a, 1] - v[j, 1]
-                uz = v[a, 2] - v[j, 2]
-                udotr = ux * rx + uy * ry + uz * rz
-                div = udotr * dw_r
-                force = (pair_viscosity(visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2,
-                                        dw_r) - pair_pressure(pa_rho2, pb_rho2, dw_r))
-                if ddt != DDT_NONE:
-                    k_ddt = diffusion_factor(ddt_coeff, r2, eta2, dw_r)
-                    gdotr = gx * rx + gy * ry + gz * rz
-                if own:
-                    if renorm:
-                        cx, cy, cz = corrected(corr, ia, rx, ry, rz, renorm)
-                        dr += divergence_term(mb, ux, uy, uz, cx, cy, cz, dw_r)
-                    else:
-                        dr += mb * div
-                    if ddt != DDT_NONE:
-                        dr += vb * density_difference(ddt, rho_a, rho_b, gdotr, rho0, b,
-                                                      gamma) * k_ddt
-                    fac = mb * force
-                    ax += fac * rx
-                    ay += fac * ry
-                    az += fac * rz
-                    if strain:
-                        s_a = strain_add(s_a, vb * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
-                    if shifting:
-                        gradient_add(grad, sa, vb * dw_r, rx, ry, rz, r2)
-                        if surface_old[j]:
-                            surface_add(grad, sa, vb * dw_r, rx, ry, rz)
-                if other:
-                    if renorm:
-                        cx, cy, cz = corrected(corr, ib, -rx, -ry, -rz, renorm)
-                        drho[j] += divergence_term(ma, -ux, -uy, -uz, cx, cy, cz, dw_r)
-                    else:
-                        drho[j] += ma * div
-                    if ddt != DDT_NONE:
-                        drho[j] += va * density_difference(ddt, rho_b, rho_a, -gdotr, rho0, b,
-                                                           gamma) * k_ddt
-                    fac_b = ma * force
-                    acc[j, 0] += fac_b * -rx
-                    acc[j, 1] += fac_b * -ry
-                    acc[j, 2] += fac_b * -rz
-                    if strain:
-                        strain_scatter(st, sb, va * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
-                    if shifting:
-                        gradient_add(grad, sb, va * dw_r, -rx, -ry, -rz, r2)
-                        if surface_old[a]:
-                            surface_add(grad, sb, va * dw_r, -rx, -ry, -rz)
-        if not own:
-            continue
-        acc[a, 0] = ax
-        acc[a, 1] = ay
-        acc[a, 2] = az
-        drho[a] = dr
-        if not fluid_a:
-            continue
-        if owned[a]:
-            # what needs all of the row's pairs: the wall function's stress, nu_T of the strain
-            # sums, the shifting rate
-            if wall_law and wsum[sa, 3] < 1e30:
-                gp0 = wsum[sa, 0]
-                gp1 = wsum[sa, 1]
-                gp2 = wsum[sa, 2]
-                sampled = False
-                if wall_sample > 0.0:
-                    # the seed's point M, wall_sample further from the wall (wall_function.py)
-                    axis, side = normal_axis(gp0, gp1, gp2)
-                    if axis != model.slab_axis:
-                        us0, us1, us2, sampled = sampled_velocity(rows, cells, dim, a, axis,
-                                                                  side, wall_sample, h, kern,
-                                                                  sig)
-                if sampled:
-                    y_m = wall_distance(wsum[sa, 3], 0.5 * dx) + wall_sample
-                    fx, fy, fz = sampled_shear(us0, us1, us2, axis,
-                                               math.sqrt(gp0 * gp0 + gp1 * gp1 + gp2 * gp2),
-                                               y_m, nu0)
+            i = fluid_before[a]
+            ax = gx + model.fx
+            ay = gy + model.fy
+            az = gz + model.fz
+            if still_depth > 0.0 and x[a, dim - 1] < still_depth:
+                # the still water's pressure gradient, exactly: -(1/rho) d p_still / dz
+                if dim == 3:
+                    az -= rho0 / rho[a] * g_up
                 else:
-                    fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2,
-                                            wsum[sa, 3], 0.5 * dx, nu0)
-                nx, ny, nz = normal_part(wsum[sa, 4], wsum[sa, 5], wsum[sa, 6], gp0, gp1, gp2)
-                acc[a, 0] += fx + nx
-                acc[a, 1] += fy + ny
-                acc[a, 2] += fz + nz
-                wall_acc[a, 0] += fx + nx
-                wall_acc[a, 1] += fy + ny
-                wall_acc[a, 2] += fz + nz
+                    ay -= rho0 / rho[a] * g_up
+            acc[a, 0] = ax
+            acc[a, 1] = ay
+            acc[a, 2] = az
+            if renorm:
+                l00, l01, l02, l11, l12, l22 = correction_matrix(x, rho, mass, ranges, cell[a], a, h,
+                                                                 kern, sig, dim)
+                corr[i, 0] = l00
+                corr[i, 1] = l01
+                corr[i, 2] = l02
+                corr[i, 3] = l11
+                corr[i, 4] = l12
+                corr[i, 5] = l22
+        for a in range(sums.starts[t], hi):
+            c = cell[a]
+            fluid_a = kind[a] == FLUID
+            own = a >= lo  # a row of the band (its side of its pairs is taken here)
+            first = a + 1 if own else lo
+            if not fluid_a:
+                wet = 0
+                for k in range(9):
+                    j0 = max(ranges[c, k, 0], first)
+                    j1 = ranges[c, k, 1] if own else min(ranges[c, k, 1], hi)
+                    if j1 > j0:
+                        wet += fluid_before[j1] - fluid_before[j0]
+                if wet == 0:
+                    continue
+            ia = fluid_before[a]
+            sa = base + (ia & mask)  # the row's slot in the band's rings
+            rho_a, ma, va, pa_rho2, nu_a = row_state(rows, a, model, g_up)
+            # row a's sums so far (from the rows before it), carried on in registers
+            ax = acc[a, 0] if own else 0.0
+            ay = acc[a, 1] if own else 0.0
+            az = acc[a, 2] if own else 0.0
+            dr = drho[a] if own else 0.0
+            s_a = strain_row(st, sa) if strain and fluid_a and own else STRAIN_ZERO
+            for k in range(9):
+                j1 = ranges[c, k, 1] if own else min(ranges[c, k, 1], hi)
+                for j in range(max(ranges[c, k, 0], first), j1):
+                    fluid_b = kind[j] == FLUID
+                    if not (fluid_a or fluid_b) or not (owned[a] or owned[j]):
+                        continue
+                    rx, ry, rz, r2 = separation(x, a, j)
+                    if r2 >= r2max or r2 == 0.0:
+                        continue
+                    other = j < hi  # j's side is taken here too
+                    r = math.sqrt(r2)
+                    dwv = dw(r, h, kern, sig)
+                    dw_r = dwv / r
+                    ib = fluid_before[j]
+                    sb = base + (ib & mask)
+                    rho_b, mb, vb, pb_rho2, nu_b = row_state(rows, j, model, g_up)
+                    if not (fluid_a and fluid_b):
+                        # a fluid row f and a wall row w, r = x_f - x_w: the fluid's terms (the
+                        # wall's too with dynamic boundaries)
+                        if fluid_a:
+                            f, w, i, si, sx, sy, sz = a, j, ia, sa, rx, ry, rz
+                            rho_f, pf_rho2, nu_f, m_f = rho_a, pa_rho2, nu_a, ma
+                            rho_w, pw_rho2, nu_w, mw, vol_w = rho_b, pb_rho2, nu_b, mb, vb
+                            take_f, take_w = own, other
+                        else:
+                            f, w, i, si, sx, sy, sz = j, a, ib, sb, -rx, -ry, -rz
+                            rho_f, pf_rho2, nu_f, m_f = rho_b, pb_rho2, nu_b, mb
+                            rho_w, pw_rho2, nu_w, mw, vol_w = rho_a, pa_rho2, nu_a, ma, va
+                            take_f, take_w = other, own
+                        if take_w and not adami:
+                            d_w = divergence_term(m_f, v[w, 0] - v[f, 0], v[w, 1] - v[f, 1],
+                                                  v[w, 2] - v[f, 2], -sx, -sy, -sz, dw_r)
+                            if fluid_a:
+                                drho[w] += d_w
+                            else:
+                                dr += d_w
+                        if not take_f:
+                            continue
+                        cx, cy, cz = corrected(corr, i, sx, sy, sz, renorm)
+                        d_f = divergence_term(mw, v[f, 0] - v[w, 0], v[f, 1] - v[w, 1],
+                                              v[f, 2] - v[w, 2], cx, cy, cz, dw_r)
+                        fac = pressure_factor(mw, pf_rho2, pw_rho2, dw_r)
+                        ubx, uby, ubz = seen_velocity(v, vw, w, adami)
+                        ux = v[f, 0] - ubx
+                        uy = v[f, 1] - uby
+                        uz = v[f, 2] - ubz
+                        udotr = ux * sx + uy * sy + uz * sz
+                        if wall_law:
+                            # grad psi, the solid fraction's gradient; the log law sets the wall
+                            # stress after the sweep
+                            wsum[si, 0] += vol_w * dw_r * sx
+                            wsum[si, 1] += vol_w * dw_r * sy
+                            wsum[si, 2] += vol_w * dw_r * sz
+                            wsum[si, 3] = min(wsum[si, 3], r)
+                            if wall_law == WALL_LAW_NORMAL_VISCOSITY:
+                                # the wall's viscous force, of which only its wall-normal part is
+                                # kept (after the sweep, once the normal is known)
+                                fv = viscous_factor(mw, visc_coeff, nu_f, nu_w, rho_f, rho_w, udotr,
+                                                    r2, eta2, dw_r)
+                                wsum[si, 4] += fv * sx
+                                wsum[si, 5] += fv * sy
+                                wsum[si, 6] += fv * sz
+                        else:
+                            fac += viscous_factor(mw, visc_coeff, nu_f, nu_w, rho_f, rho_w, udotr,
+                                                  r2, eta2, dw_r)
+                        see_strain = strain and not wall_law
+                        f_s = vol_w * dw_r
+                        if fluid_a:
+                            dr += d_f
+                            ax += fac * sx
+                            ay += fac * sy
+                            az += fac * sz
+                            if see_strain:
+                                s_a = strain_add(s_a, f_s, strain_products(ux, uy, uz, sx, sy, sz))
+                        else:
+                            drho[f] += d_f
+                            acc[f, 0] += fac * sx
+                            acc[f, 1] += fac * sy
+                            acc[f, 2] += fac * sz
+                            if see_strain:
+                                strain_scatter(st, si, f_s, strain_products(ux, uy, uz, sx, sy, sz))
+                        wall_acc[f, 0] += fac * sx
+                        wall_acc[f, 1] += fac * sy
+                        wall_acc[f, 2] += fac * sz
+                        if shifting:
+                            gradient_add(grad, si, vol_w * dw_r, sx, sy, sz, r2)
+                        continue
+                    # two fluid particles: what is the same from both sides once (r_ba = -r_ab,
+                    # u_ba = -u_ab exactly), then each side's terms
+                    ux = v[a, 0] - v[j, 0]
+                    uy = v[a, 1] - v[j, 1]
+                    uz = v[a, 2] - v[j, 2]
+                    udotr = ux * rx + uy * ry + uz * rz
+                    div = udotr * dw_r
+                    force = (pair_viscosity(visc_coeff, nu_a, nu_b, rho_a, rho_b, udotr, r2, eta2,
+                                            dw_r) - pair_pressure(pa_rho2, pb_rho2, dw_r))
+                    if ddt != DDT_NONE:
+                        k_ddt = diffusion_factor(ddt_coeff, r2, eta2, dw_r)
+                        gdotr = gx * rx + gy * ry + gz * rz
+                    if own:
+                        if renorm:
+                            cx, cy, cz = corrected(corr, ia, rx, ry, rz, renorm)
+                            dr += divergence_term(mb, ux, uy, uz, cx, cy, cz, dw_r)
+                        else:
+                            dr += mb * div
+                        if ddt != DDT_NONE:
+                            dr += vb * density_difference(ddt, rho_a, rho_b, gdotr, rho0, b,
+                                                          gamma) * k_ddt
+                        fac = mb * force
+                        ax += fac * rx
+                        ay += fac * ry
+                        az += fac * rz
+                        if strain:
+                            s_a = strain_add(s_a, vb * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
+                        if shifting:
+                            gradient_add(grad, sa, vb * dw_r, rx, ry, rz, r2)
+                            if surface_old[j]:
+                                surface_add(grad, sa, vb * dw_r, rx, ry, rz)
+                    if other:
+                        if renorm:
+                            cx, cy, cz = corrected(corr, ib, -rx, -ry, -rz, renorm)
+                            drho[j] += divergence_term(ma, -ux, -uy, -uz, cx, cy, cz, dw_r)
+                        else:
+                            drho[j] += ma * div
+                        if ddt != DDT_NONE:
+                            drho[j] += va * density_difference(ddt, rho_b, rho_a, -gdotr, rho0, b,
+                                                               gamma) * k_ddt
+                        fac_b = ma * force
+                        acc[j, 0] += fac_b * -rx
+                        acc[j, 1] += fac_b * -ry
+                        acc[j, 2] += fac_b * -rz
+                        if strain:
+                            strain_scatter(st, sb, va * dw_r, strain_products(ux, uy, uz, rx, ry, rz))
+                        if shifting:
+                            gradient_add(grad, sb, va * dw_r, -rx, -ry, -rz, r2)
+                            if surface_old[a]:
+                                surface_add(grad, sb, va * dw_r, -rx, -ry, -rz)
+            if not own:
+                continue
+            acc[a, 0] = ax
+            acc[a, 1] = ay
+            acc[a, 2] = az
+            drho[a] = dr
+            if not fluid_a:
+                continue
+            if owned[a]:
+                # what needs all of the row's pairs: the wall function's stress, nu_T of the strain
+                # sums, the shifting rate
+                if wall_law and wsum[sa, 3] < 1e30:
+                    gp0 = wsum[sa, 0]
+                    gp1 = wsum[sa, 1]
+                    gp2 = wsum[sa, 2]
+                    sampled = False
+                    if wall_sample > 0.0:
+                        # the seed's point M, wall_sample further from the wall (wall_function.py)
+                        axis, side = normal_axis(gp0, gp1, gp2)
+                        if axis != model.slab_axis:
+                            us0, us1, us2, sampled = sampled_velocity(rows, cells, dim, a, axis,
+                                                                      side, wall_sample, h, kern,
+                                                                      sig)
+                    if sampled:
+                        y_m = wall_distance(wsum[sa, 3], 0.5 * dx) + wall_sample
+                        fx, fy, fz = sampled_shear(us0, us1, us2, axis,
+                                                   math.sqrt(gp0 * gp0 + gp1 * gp1 + gp2 * gp2),
+                                                   y_m, nu0)
+                    else:
+                        fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2,
+                                                wsum[sa, 3], 0.5 * dx, nu0)
+                    nx, ny, nz = normal_part(wsum[sa, 4], wsum[sa, 5], wsum[sa, 6], gp0, gp1, gp2)
+                    acc[a, 0] += fx + nx
+                    acc[a, 1] += fy + ny
+                    acc[a, 2] += fz + nz
+                    wall_acc[a, 0] += fx + nx
+                    wall_acc[a, 1] += fy + ny
+                    wall_acc[a, 2] += fz + nz
+                if strain:
+                    nu_t_next[a] = smagorinsky(s_a, dim,
+                                               length_squared(lc2, x[a, dim - 1], mixing_depth))
+                if shifting and grad[sa, 3] > surface_threshold(dim):
+                    speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)
+                    s0, s1, s2 = shift_velocity(grad, sa, -shift_a * h * speed)
+                    shift[a, 0] = s0
+                    shift[a, 1] = s1
+                    shift[a, 2] = s2
+                    surface[a] = 0
+                else:
+                    shift[a, 0] = 0.0
+                    shift[a, 1] = 0.0
+                    shift[a, 2] = 0.0
+                    if shifting:
+                        surface[a] = 1
+            # the slot is free for the fluid row a window after this one
             if strain:
-                nu_t_next[a] = smagorinsky(s_a, dim,
-                                           length_squared(lc2, x[a, dim - 1], mixing_depth))
-            if shifting and grad[sa, 3] > surface_threshold(dim):
-                speed = max(math.sqrt(v[a, 0] ** 2 + v[a, 1] ** 2 + v[a, 2] ** 2), shift_u)
-                s0, s1, s2 = shift_velocity(grad, sa, -shift_a * h * speed)
-                shift[a, 0] = s0
-                shift[a, 1] = s1
-                shift[a, 2] = s2
-                surface[a] = 0
-            else:
+                for q in range(15):
+                    st[sa, q] = 0.0
+            if shifting:
+                for q in range(7):
+                    grad[sa, q] = 0.0
+            if wall_law:
+                for q in range(7):
+                    wsum[sa, q] = 0.0
+                wsum[sa, 3] = 1e30
+        for a in range(lo, hi):
+            if owned[a] and kind[a] != FLUID:
+                if strain:
+                    nu_t_next[a] = 0.0
                 shift[a, 0] = 0.0
                 shift[a, 1] = 0.0
                 shift[a, 2] = 0.0
                 if shifting:
-                    surface[a] = 1
-        # the slot is free for the fluid row a window after this one
-        if strain:
-            for q in range(15):
-                st[sa, q] = 0.0
-        if shifting:
-            for q in range(7):
-                grad[sa, q] = 0.0
-        if wall_law:
-            for q in range(7):
-                wsum[sa, q] = 0.0
-            wsum[sa, 3] = 1e30
-    for a in range(lo, hi):
-        if owned[a] and kind[a] != FLUID:
-            if strain:
-                nu_t_next[a] = 0.0
-            shift[a, 0] = 0.0
-            shift[a, 1] = 0.0
-            shift[a, 2] = 0.0
-            if shifting:
-                surface[a] = 0
+                    surface[a] = 0
+
+    return band_pass

@@ -28,12 +28,18 @@ def test_force_pass_strain_equals_its_own_sweep(tmp_path):
     assert np.count_nonzero(own[fluid] > 0) > 0.5 * fluid.sum()
     assert np.array_equal(rates.nu_t[ps.owned], own[ps.owned])
     assert np.all(rates.nu_t[ps.owned & (ps.kind != FLUID)] == 0.0)
-    # the rest of the force pass does not depend on where the strain rate is taken
+    # the rest of the force pass does not depend on where the strain rate is taken, to the
+    # rounding: the pass without the strain sums is compiled apart (forces.switches), and
+    # the products that they shared are fused into FMAs there
     plain = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), np.zeros((len(ps), 3)), ps.nu_t,
                   np.zeros((len(ps), 3)), np.zeros(len(ps), np.uint8))
     force_evaluation(rows_of(ps), cells_of(sim.cells, sim.grid), model, plain)
-    assert np.array_equal(plain.acc[ps.owned], rates.acc[ps.owned])
-    assert np.array_equal(plain.drho[ps.owned], rates.drho[ps.owned])
+    o = ps.owned
+    for name in ("acc", "drho"):
+        a, b = getattr(plain, name)[o], getattr(rates, name)[o]
+        scale = np.abs(a).max()
+        print(f"{name}: largest difference {np.abs(a - b).max() / scale:.1e} of the largest value")
+        assert np.abs(a - b).max() <= 1e-12 * scale
     # with the bed mixing length (turbulence.py) over the lowest 0.3 m as well
     mixed = model._replace(mixing_depth=0.3)
     smagorinsky = own.copy()
