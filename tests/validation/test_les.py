@@ -76,12 +76,16 @@ def test_cs_zero_equals_laminar(tmp_path):
     a = api.run("dam_break_2d", tmp_path / "les", max_steps=40, les=True, cs=0.0, dx=0.08)["sim"]
     b = api.run("dam_break_2d", tmp_path / "lam", max_steps=40, les=False, dx=0.08)["sim"]
     ia, ib = np.argsort(a.ps.id[a.ps.owned]), np.argsort(b.ps.id[b.ps.owned])
-    for col in ("x", "v", "rho"):
+    # to the rounding: the laminar run's force pass is compiled without the strain-rate sums
+    # (physics/forces.py, switches), which fuses the products they shared into FMAs
+    for col, scale in (("x", 1.0), ("v", 1.0), ("rho", 1000.0)):
         va = getattr(a.ps, col)[a.ps.owned][ia]
         vb = getattr(b.ps, col)[b.ps.owned][ib]
-        assert np.array_equal(va, vb), col
+        print(f"{col}: largest difference {np.abs(va - vb).max():.1e}")
+        assert np.abs(va - vb).max() <= 1e-12 * scale, col
     assert a.step == b.step == 40
-    print("LES with Cs = 0: positions, velocities and densities equal the laminar run bit for bit")
+    print("LES with Cs = 0: positions, velocities and densities equal the laminar run's to the "
+          "rounding")
 
 
 def test_les_switches_on_eddy_viscosity(tmp_path):
