@@ -24,6 +24,7 @@ import math
 import sys
 
 from . import balance, channel, coherence, dam_break, dam_break_2d, pair_stress, rolls, view
+from .panels import COLOURS
 
 
 def main(argv=None):
@@ -53,6 +54,8 @@ def main(argv=None):
                     "the snapshots up to this time (s)")
     args = ap.parse_args(argv)
     runs = dict(item.split("=", 1) for item in args.compare)
+    if args.what in ("coherence", "pair_stress", "rolls") and len(runs) > len(COLOURS) - 1:
+        ap.error(f"--compare: at most {len(COLOURS) - 1} runs for {args.what}, not {len(runs)}")
     if args.what == "balance":
         sys.stdout.write(f"wrote {balance.figure(args.dir, args.png)}\n")
         return 0

@@ -3,7 +3,7 @@ coherence): the figure, its axes, and the runs with their colours."""
 
 from pathlib import Path
 
-COLOURS = ("C0", "C1", "C2", "C3", "C4")
+COLOURS = tuple(f"C{i}" for i in range(10))  # matplotlib's default cycle
 
 
 def row_of_panels(out_dir, runs, count):
@@ -16,6 +16,8 @@ def row_of_panels(out_dir, runs, count):
     out_dir = Path(out_dir)
     dirs = {out_dir.name: out_dir}
     dirs.update({label: Path(d) for label, d in (runs or {}).items()})
+    if len(dirs) > len(COLOURS):
+        raise ValueError(f"at most {len(COLOURS) - 1} runs to compare with, not {len(dirs) - 1}")
     fig, axes = plt.subplots(1, count, figsize=(5 * count, 4), sharey=True)
     return plt, fig, axes, [(label, d, c) for (label, d), c in zip(dirs.items(), COLOURS)]
 

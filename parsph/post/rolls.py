@@ -127,5 +127,5 @@ def figure(out_dir, runs=None, png=None):
             ax.plot(rows[:, 0], rows[:, col + 2], color=colour, ls=":")
     for ax, name in zip(axes, ("w", "v")):
         ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_title(f"the rolls' {name}, x-mean on its start-up shape (dotted: any phase)")
+        ax.set_title(f"{name}: x-mean on the start's shape (dotted: any phase)", fontsize=10)
     return finish(plt, fig, axes, "amplitude / the start's", Path(png or out_dir / "rolls.png"))

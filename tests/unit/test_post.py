@@ -6,6 +6,7 @@ import json
 import shutil
 
 import numpy as np
+import pytest
 
 from parsph import api
 from parsph import case as case_mod
@@ -128,6 +129,12 @@ def test_rolls_table_and_figure(tmp_path):
     assert rolls.figure(out, {"again": out}).stat().st_size > 1000
     assert rolls.figure(out, png=tmp_path / "r.png") == tmp_path / "r.png"
     assert (tmp_path / "r.png").stat().st_size > 1000
+    # every run compared gets a colour of its own: more than there are colours is refused
+    from parsph.post.__main__ import main
+    assert main(["rolls", str(out)] + [f"--compare=r{i}={out}" for i in range(9)]) == 0
+    with pytest.raises(SystemExit) as refused:
+        main(["rolls", str(out)] + [f"--compare=r{i}={out}" for i in range(10)])
+    assert refused.value.code == 2
     shutil.rmtree(out / "snapshots")
     assert rolls.table(out) == rows
     # the start's amplitudes in a wider span: w scales as H / Ly, v does not
