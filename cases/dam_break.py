@@ -5,7 +5,8 @@ Physics: a water column 1.228 x 1.0 x 0.55 m stands against the wall x = 3.22 m 
 leaves the domain through the outflow, counted in the log);
 released at t = 0, it runs along the dry floor, hits a box 0.161 x 0.403 x 0.161 m (faces
 at x = 0.6635 and 0.8245, centred in y) and the far wall. Walls and box are boundary
-particles, the walls ceil(2h/dx) layers deep, the box solid; by default the generalised
+particles, the walls two layers deep (all that a fluid particle 0.1 dx or more off a wall
+reaches: `layers`), the box solid; by default the generalised
 wall boundary (Adami et al. 2012) with the log-law wall function for the wall shear (the
 seed's; parsph/physics/wall_function.py) and the Smagorinsky model.
 Probes: water heights H1..H4 at x = 0.496 (behind the box), 0.992, 1.488 (nearest the door),
@@ -24,9 +25,9 @@ dx, n the count along an axis), the tank walls start half a spacing outside its 
 Defaults settled on runs at dx = 0.04 to 2 s (docs/validation/dam_break.md): the wall
 pressure floored at 0 (walls never pull), the experiment's 1 m walls with an outflow, the
 strain rate from the previous force pass (one neighbour sweep per step), CFL 0.2.
-Cost: dx = 0.04 m (default): 10,850 fluid + 24,808 wall particles, about 8,400 steps to
-t = 2 s, 10 minutes on 2 cores; dx = 0.0275 (0.55/20): 32,400 fluid + 50,382 wall
-particles, about 12,400 steps; dx = 0.55/30 (the seed's): 110,550 fluid + 113,298 wall
+Cost: dx = 0.04 m (default): 10,850 fluid + 15,932 wall particles, about 8,400 steps to
+t = 2 s, 10 minutes on 2 cores; dx = 0.0275 (0.55/20): 32,400 fluid + 32,828 wall
+particles, about 12,400 steps; dx = 0.55/30 (the seed's): 110,550 fluid + 74,722 wall
 particles, about 18,500 steps (docs/validation/dam_break.md gives the wall times).
 """
 
@@ -88,7 +89,11 @@ class DamBreak(Case):
     probe_every = 0.002
 
     def layers(self):
-        return math.ceil(2 * 1.3)
+        """Wall layers, at 0.5 and 1.5 dx beyond the walls' faces: with h = 1.3 dx a third at
+        2.5 dx is within the support (2h = 2.6 dx) only of fluid less than 0.1 dx from the
+        face, which then misses the kernel's tail beyond q = 1.92 (docs/validation/
+        dam_break.md, "Wall depth")."""
+        return 2
 
     def physics(self):
         p = self.p
@@ -99,7 +104,8 @@ class DamBreak(Case):
                        strain_rate=p.strain_rate)
 
     def domain(self):
-        m = (self.layers() + 1) * self.p.dx
+        # the margin of three layers, which the walls had: the cells stay where they were
+        m = (math.ceil(2 * 1.3) + 1) * self.p.dx
         return Domain((-m, -m, -m), (TANK[0] + m, TANK[1] + m, 2.5), outflow=True)
 
     def particles(self, region=None):
