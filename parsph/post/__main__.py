@@ -24,7 +24,7 @@ import math
 import sys
 
 from . import balance, channel, coherence, dam_break, dam_break_2d, pair_stress, rolls, view
-from .panels import COLOURS
+from .panels import check_compared
 
 
 def main(argv=None):
@@ -54,8 +54,11 @@ def main(argv=None):
                     "the snapshots up to this time (s)")
     args = ap.parse_args(argv)
     runs = dict(item.split("=", 1) for item in args.compare)
-    if args.what in ("coherence", "pair_stress", "rolls") and len(runs) > len(COLOURS) - 1:
-        ap.error(f"--compare: at most {len(COLOURS) - 1} runs for {args.what}, not {len(runs)}")
+    if args.what in ("coherence", "pair_stress", "rolls"):
+        try:
+            check_compared(runs)  # before the tables: those figures are drawn last
+        except ValueError as e:
+            ap.error(f"--compare for {args.what}: {e}")
     if args.what == "balance":
         sys.stdout.write(f"wrote {balance.figure(args.dir, args.png)}\n")
         return 0

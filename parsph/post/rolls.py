@@ -24,6 +24,7 @@ w and v amplitudes over u_tau, over the start's) and drawn in DIR/rolls.png with
 of --compare.
 """
 
+import cmath
 import math
 from pathlib import Path
 
@@ -61,14 +62,14 @@ def free_phase(x, v, ly, depth, start_w, start_v):
     the span (wavelengths Ly / PAIRS, in [-0.5, 0.5])."""
     inside = (x[:, 2] > 0.0) & (x[:, 2] < depth)
     y, z = x[inside, 1], x[inside, 2]
-    ay = 2.0 * math.pi * PAIRS / ly
-    c, s = np.cos(ay * y), np.sin(ay * y)
-    fw, fv = np.sin(math.pi * z / depth) ** 2, np.sin(2.0 * math.pi * z / depth)
-    (wc, ws), *_ = np.linalg.lstsq(np.column_stack([c * fw, s * fw]), v[inside, 2], rcond=None)
-    (vs, vc), *_ = np.linalg.lstsq(np.column_stack([s * fv, c * fv]), v[inside, 1], rcond=None)
-    w_rel = complex(wc, ws) / start_w  # a drift y0 turns cos(ay y) into cos(ay (y - y0))
-    return (abs(w_rel), abs(complex(vs, -vc) / start_v),
-            math.atan2(w_rel.imag, w_rel.real) / (2.0 * math.pi))
+    gw, gv = shapes(y, z, ly, depth)
+    # the same shapes a quarter wavelength further: rolls drifted by y0 are
+    # cos(phi) g + sin(phi) q with phi = 2 pi PAIRS y0 / Ly
+    qw, qv = shapes(y - ly / (4.0 * PAIRS), z, ly, depth)
+    (wg, wq), *_ = np.linalg.lstsq(np.column_stack([gw, qw]), v[inside, 2], rcond=None)
+    (vg, vq), *_ = np.linalg.lstsq(np.column_stack([gv, qv]), v[inside, 1], rcond=None)
+    w_rel = complex(wg, wq) / start_w
+    return abs(w_rel), abs(complex(vg, vq) / start_v), cmath.phase(w_rel) / (2.0 * math.pi)
 
 
 def start_amplitudes(a, ly):
@@ -84,16 +85,14 @@ def snapshot_row(path):
     depth = case["depth"]
     u_tau = friction_velocity(case)
     fluid = d["kind"] == 0
-    aw, av = amplitudes(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth, depth)
+    x, v, ly = d["position"][fluid], d["velocity"][fluid], case["ly"] * depth
+    aw, av = amplitudes(x, v, ly, depth)
+    row = (float(d["attrs"]["time"]), aw / u_tau, av / u_tau)
     a = case["perturbation"] * u_tau
+    if a <= 0:
+        return row + (math.nan,) * (len(COLUMNS) - len(row))
     start_w, start_v = start_amplitudes(a, case["ly"])
-    if a > 0:
-        free = free_phase(d["position"][fluid], d["velocity"][fluid], case["ly"] * depth,
-                          depth, start_w, start_v)
-    else:
-        free = (math.nan,) * 3
-    return (float(d["attrs"]["time"]), aw / u_tau, av / u_tau,
-            aw / start_w if a > 0 else math.nan, av / start_v if a > 0 else math.nan) + free
+    return row + (aw / start_w, av / start_v) + free_phase(x, v, ly, depth, start_w, start_v)
 
 
 def table(out_dir):

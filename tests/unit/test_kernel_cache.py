@@ -30,7 +30,6 @@ def test_kernels_cache_below_the_sources_hash(tmp_path, first):
     assert cache_path.startswith(cache_dir), (cache_path, cache_dir)
 
 
-
 RUNS = """
 import hashlib, logging, tempfile
 import numpy as np
