@@ -108,6 +108,17 @@ class DamBreak(Case):
         m = (math.ceil(2 * 1.3) + 1) * self.p.dx
         return Domain((-m, -m, -m), (TANK[0] + m, TANK[1] + m, 2.5), outflow=True)
 
+    def solid_depth(self, x):
+        """Depth of x beyond the tank's faces (the floor, and the side walls below their top)
+        or inside the box from its sides and top (the box stands on the floor), m."""
+        x = np.asarray(x, dtype=np.float64)
+        beyond = np.max(np.stack([-x[:, 0], x[:, 0] - TANK[0], -x[:, 1], x[:, 1] - TANK[1]]),
+                        axis=0)
+        tank = np.maximum(np.where(x[:, 2] < self.p.wall_height, beyond, 0.0), -x[:, 2])
+        box = np.min(np.stack([x[:, 0] - BOX_LO[0], BOX_HI[0] - x[:, 0], x[:, 1] - BOX_LO[1],
+                               BOX_HI[1] - x[:, 1], BOX_HI[2] - x[:, 2]]), axis=0)
+        return np.maximum(tank, np.where(x[:, 2] >= 0.0, box, 0.0))
+
     def particles(self, region=None):
         p = self.p
         fluid = lattice((COLUMN_X0, 0.0, 0.0), (TANK[0], TANK[1], COLUMN_HEIGHT), p.dx, 3, region)

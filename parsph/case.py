@@ -88,6 +88,12 @@ class Case:
         or None."""
         return None
 
+    def solid_depth(self, x):
+        """How deep (m) the points x (n, 3) are inside the case's solid walls, measured from
+        the face the fluid sees (<= 0 outside them), or None where the case does not say:
+        fluid particles at depth > 0 went through a wall (parsph.post reports them)."""
+        return None
+
 
 def case_files():
     return sorted(p for p in CASES_DIR.glob("*.py") if not p.name.startswith("_"))

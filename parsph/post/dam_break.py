@@ -24,6 +24,10 @@ study), for the simulation and the experiment where it has the figure:
   particle, its 99.9th percentile and how many particles are above 5 % (the largest is one
   particle's and moves by several per cent with the last bits of a run; the percentile
   and the count are the steadier figures for comparing runs);
+- the fluid that went through a wall, from the snapshots: how many fluid particles are
+  inside the tank's walls or the box (the case's solid_depth > 0), how many of them are past
+  the first layer of wall particles (deeper than dx / 2), the deepest in spacings, and how
+  many are beyond the walls' layers, where no wall particle holds them;
 - the issue 11 targets, each with its margin.
 
 Gauge names: H1 x = 0.496 (behind the box), H2 0.992, H3 1.488 (nearest the door), H4
@@ -31,12 +35,15 @@ Gauge names: H1 x = 0.496 (behind the box), H2 0.992, H3 1.488 (nearest the door
 header has H1 and H3 swapped (its first H column is x = 1.488), which `experiment` undoes.
 """
 
+import dataclasses
 import json
 from pathlib import Path
 
 import numpy as np
 
+from .. import case as case_mod
 from ..case import CASES_DIR
+from ..config import from_dict
 from ..io import load
 
 DATA = CASES_DIR / "data" / "spheric_test2_exp.dat"
@@ -140,13 +147,42 @@ def _density_row(d):
             float(np.percentile(e, DENSITY_PERCENTILE)), int(np.count_nonzero(e > DENSITY_HIGH))]
 
 
+def snapshot_case(d):
+    """The case of a snapshot with the parameters it ran with (a parameter the code no
+    longer has is left out)."""
+    cls = case_mod.load(d["attrs"]["case"])
+    stored = d["attrs"]["parameters"]["case"]
+    known = {f.name for f in dataclasses.fields(cls.Params)}
+    return cls(from_dict(cls.Params, {k: v for k, v in stored.items() if k in known}))
+
+
+def _walls_row(d):
+    """[t, fluid particles inside the walls or the box, those past the first layer of wall
+    particles (deeper than dx / 2), the deepest (in dx), those beyond the walls' outer faces
+    (deeper than their layers)] of one snapshot (None where the case has no solid_depth). A
+    particle just inside a face is one that came a little closer to the walls than the
+    spacing; past the first layer it went through it."""
+    case = snapshot_case(d)
+    fluid = d["kind"] == 0
+    depth = case.solid_depth(d["position"][fluid])
+    if depth is None:
+        return None
+    dx = float(case.p.dx)
+    inside = depth[depth > 0.0] / dx
+    return [float(d["attrs"]["time"]), int(len(inside)), int(np.count_nonzero(inside > 0.5)),
+            float(inside.max()) if len(inside) else 0.0,
+            int(np.count_nonzero(inside > case.layers()))]
+
+
 # per-snapshot tables: file, header, the row of a snapshot, the column types
 RUNUP = ("runup.csv", "time [s],runup [m],above_1m [-]", _runup_row, (float, float, int))
 DENSITY = ("density.csv", "time [s],max_excursion [-],p99.9_excursion [-],above_5pct [-]",
            _density_row, (float, float, float, int))
+WALLS = ("walls.csv", "time [s],inside [-],past_first_layer [-],deepest [dx],beyond_layers [-]",
+         _walls_row, (float, int, int, float, int))
 
 
-def snapshot_tables(out_dir, tables=(RUNUP, DENSITY)):
+def snapshot_tables(out_dir, tables=(RUNUP, DENSITY, WALLS)):
     """The rows of each table over the snapshots (each snapshot read once), written to
     DIR/<file> and read from it where the snapshots are gone (the runs of the validation
     page keep their tables, not their particles)."""
@@ -209,7 +245,7 @@ def metrics(sim, exp, t_max=2.0, out_dir=None):
                   "reading_smoothed_max_Pa": rhi, "exp_smoothed_min_Pa": elo,
                   "exp_smoothed_max_Pa": ehi}
     if out_dir is not None:
-        rows, dens = snapshot_tables(out_dir)
+        rows, dens, walls = snapshot_tables(out_dir)
         if rows:
             k = int(np.argmax([r[1] for r in rows]))
             high = [r[0] for r in rows if r[2] > 0]
@@ -222,6 +258,12 @@ def metrics(sim, exp, t_max=2.0, out_dir=None):
             out["density"] = {"max_excursion": dens[k][1], "max_time_s": dens[k][0],
                               "p99_9_excursion_max": max(r[2] for r in dens),
                               "above_5pct_max": max(r[3] for r in dens), "series": dens}
+        if walls:
+            k = int(np.argmax([r[1] for r in walls]))
+            out["walls"] = {"inside_max": walls[k][1], "inside_max_time_s": walls[k][0],
+                            "past_first_layer_max": max(r[2] for r in walls),
+                            "deepest_dx": max(r[3] for r in walls),
+                            "beyond_layers_max": max(r[4] for r in walls), "series": walls}
     out["targets"] = targets(out)
     return out
 
@@ -294,6 +336,14 @@ def table(result):
             ("largest abs(rho/rho0 - 1), one particle (%)", "max_excursion", 100.0),
             ("abs(rho/rho0 - 1), 99.9th percentile, largest (%)", "p99_9_excursion_max", 100.0),
             ("particles above 5 %, most in a snapshot", "above_5pct_max", 1))]
+    rows += [(name, lambda m, key=key: (m["walls"][key] if "walls" in m else None, None))
+             for name, key in (("fluid inside the walls and the box, most in a snapshot",
+                                "inside_max"),
+                               ("past the walls' first layer (0.5 dx), most",
+                                "past_first_layer_max"),
+                               ("the deepest of them (dx)", "deepest_dx"),
+                               ("beyond the walls' layers, most in a snapshot",
+                                "beyond_layers_max"))]
     lines = ["| figure | " + " | ".join(labels) + " | experiment |",
              "|---|" + "---|" * (len(labels) + 1)]
     for name, get in rows:

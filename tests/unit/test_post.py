@@ -55,12 +55,36 @@ def test_dam_break_figures_and_metrics(tmp_path):
     # from runup.csv
     kept = tmp_path / "kept"
     kept.mkdir()
-    for name in ("probes.csv", "diagnostics.csv", "runup.csv", "density.csv"):
+    for name in ("probes.csv", "diagnostics.csv", "runup.csv", "density.csv", "walls.csv"):
         (kept / name).write_bytes((out / name).read_bytes())
     again = dam_break.figures(kept)["kept"]
-    assert again == {**m, "far_wall": again["far_wall"], "density": again["density"]}
-    assert again["far_wall"]["series"] == m["far_wall"]["series"]
-    assert again["density"]["series"] == m["density"]["series"]
+    assert again == {**m, "far_wall": again["far_wall"], "density": again["density"],
+                     "walls": again["walls"]}
+    for name in ("far_wall", "density", "walls"):
+        assert again[name]["series"] == m[name]["series"], name
+    # 40 steps of the collapse: no fluid in the walls yet
+    assert len(m["walls"]["series"]) == len(snaps)
+    assert m["walls"]["inside_max"] == 0 and m["walls"]["deepest_dx"] == 0.0
+    assert "| fluid inside the walls and the box, most in a snapshot | 0 |" in table
+
+
+def test_fluid_through_the_walls(tmp_path):
+    """Fluid particles moved into the box, below the floor, behind the far wall (below its
+    top, beyond its two layers) and over it are counted by their depth in spacings: three
+    inside, two of them past the first layer and one beyond the last."""
+    out = tmp_path / "db"
+    api.run("dam_break", out, max_steps=1, output_every=100.0, dx=0.08)
+    d = load(sorted((out / "snapshots").glob("*.h5"))[0])
+    assert dam_break._walls_row(d) == [0.0, 0, 0, 0.0, 0]
+    fluid = np.flatnonzero(d["kind"] == 0)
+    x = d["position"]
+    moved = {fluid[0]: (0.70, 0.5, 0.10),  # in the box, 0.0365 m from its face x = 0.6635
+             fluid[1]: (1.00, 0.5, -0.06),  # 0.75 dx below the floor
+             fluid[2]: (-0.20, 0.5, 0.5),  # 2.5 dx behind the far wall: beyond its layers
+             fluid[3]: (-0.04, 0.5, 1.2)}  # over the wall's top (1 m): splash, not counted
+    for i, pos in moved.items():
+        x[i] = pos
+    assert dam_break._walls_row(d) == [0.0, 3, 2, 2.5, 1]
 
 
 def test_sensor_reading_wet_and_dry():
