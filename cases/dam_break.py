@@ -75,6 +75,8 @@ class Params:
     strain_rate: str = param("previous", choices=("current", "previous"),
                              help="LES strain rate of this step (own sweep) or of the previous"
                                   " force pass (one sweep per step)")
+    strain_every: int = param(4, lo=1, hi=64, help="with strain_rate previous: nu_T renewed"
+                                                   " every this many steps")
     delta: float = param(0.1, lo=0.0, hi=1.0, help="density diffusion coefficient")
     c0: float = param(40.0, "m/s", lo=1.0, help="speed of sound (>= 10 sqrt(2 g 0.55))")
     wall_height: float = param(1.0, "m", lo=1.0, hi=2.0,
@@ -101,7 +103,7 @@ class DamBreak(Case):
                        les=p.les, cs=p.cs, delta=p.delta, ddt="fourtakas",
                        wall_law=p.wall_law, wall_normal_viscosity=p.wall_normal_viscosity,
                        wall_pressure_floor=p.wall_pressure_floor, cfl=p.cfl,
-                       strain_rate=p.strain_rate)
+                       strain_rate=p.strain_rate, strain_every=p.strain_every)
 
     def domain(self):
         # the margin of three layers, which the walls had: the cells stay where they were

@@ -302,14 +302,17 @@ class Simulation:
             # surface is tangential); this evaluation's go to a new array
             self._late_update(("surface",))
         t0 = time.perf_counter()
+        # with a lagged strain rate the pass renews nu_T at the steps that are multiples of
+        # strain_every (by the step number, so that a restart renews it where a whole run does)
+        renew = lagged and self.step % ph.strain_every == 0
         rates = Rates(np.zeros((len(ps), 3)), np.zeros(len(ps)), ps.shift,
-                      np.zeros(len(ps)) if lagged else ps.nu_t, np.zeros((len(ps), 3)),
+                      np.zeros(len(ps)) if renew else ps.nu_t, np.zeros((len(ps), 3)),
                       np.zeros(len(ps), dtype=np.uint8) if shifting else ps.surface)
-        force_evaluation(rows, cells, model._replace(strain_in_pass=lagged), rates, fluid_before)
+        force_evaluation(rows, cells, model._replace(strain_in_pass=renew), rates, fluid_before)
         ps.surface = rates.surface
         acc, drho = rates.acc, rates.drho
         self.wall_acc = rates.wall  # rows of self.ps: the force of the walls, for statistics
-        if lagged:
+        if renew:
             ps.nu_t[ps.owned] = rates.nu_t[ps.owned]
         self.nu_t_known = True
         self.timers["forces"] += time.perf_counter() - t0

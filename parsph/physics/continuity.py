@@ -32,14 +32,25 @@ SERIES_LIMIT = 0.01
 
 
 @nb.njit(cache=True, inline="always")
-def hydrostatic_density_difference(gdotr, rho0, b, gamma):
-    """rho_a^H - rho_b^H for g . r_ab = gdotr (m^2/s^2).
+def _hydrostatic_pow(e, rho0, gamma):
+    """rho0 ((1 + e)^(1/gamma) - 1), -rho0 where 1 + e <= 0 (beyond the vacuum density)."""
+    base = 1.0 + e
+    if base <= 0.0:
+        return -rho0
+    return rho0 * (base ** (1.0 / gamma) - 1.0)
+
+
+@nb.njit(cache=True, inline="always")
+def hydrostatic_pair(gdotr, rho0, b, gamma):
+    """(rho_a^H - rho_b^H, rho_b^H - rho_a^H) for g . r_ab = gdotr (m^2/s^2): the hydrostatic
+    density difference seen from each particle of a pair.
 
     Within a kernel support e = rho0 g . r_ab / B is small (|e| <= gamma g 2h / c0^2, about
     5e-3 in the dam break): there (1 + e)^(1/gamma) - 1 is its binomial series to e^8, within
-    4e-16 of the result for |e| < SERIES_LIMIT (tests/unit/test_continuity.py), where
+    1e-15 of the result for |e| < SERIES_LIMIT (tests/unit/test_continuity.py), where
     pow(1 + e, 1/gamma) - 1 loses about 1e-16 / e of it to cancellation, and it spares the
-    pass a pow per pair, a third of the force pass's time."""
+    pass a pow per pair. The other side's series is that of -e: the series' odd and even
+    parts are summed once (Horner in e^2) and give both, O + E and E - O."""
     e = rho0 * gdotr / b
     if abs(e) < SERIES_LIMIT:
         k = 1.0 / gamma
@@ -50,21 +61,27 @@ def hydrostatic_density_difference(gdotr, rho0, b, gamma):
         c6 = c5 * (k - 5.0) / 6.0
         c7 = c6 * (k - 6.0) / 7.0
         c8 = c7 * (k - 7.0) / 8.0
-        return rho0 * e * (k + e * (c2 + e * (c3 + e * (c4 + e * (c5 + e * (c6 + e * (
-            c7 + e * c8)))))))
-    base = 1.0 + e
-    if base <= 0.0:
-        return -rho0
-    return rho0 * (base ** (1.0 / gamma) - 1.0)
+        e2 = e * e
+        odd = e * (k + e2 * (c3 + e2 * (c5 + e2 * c7)))
+        even = e2 * (c2 + e2 * (c4 + e2 * (c6 + e2 * c8)))
+        return rho0 * (even + odd), rho0 * (even - odd)
+    return _hydrostatic_pow(e, rho0, gamma), _hydrostatic_pow(-e, rho0, gamma)
 
 
 @nb.njit(cache=True, inline="always")
-def density_difference(variant, rho_a, rho_b, gdotr, rho0, b, gamma):
-    """psi_ab (kg/m^3) for g . r_ab = gdotr (m^2/s^2)."""
+def hydrostatic_density_difference(gdotr, rho0, b, gamma):
+    """rho_a^H - rho_b^H for g . r_ab = gdotr (m^2/s^2) (hydrostatic_pair's first)."""
+    return hydrostatic_pair(gdotr, rho0, b, gamma)[0]
+
+
+@nb.njit(cache=True, inline="always")
+def density_differences(variant, rho_a, rho_b, gdotr, rho0, b, gamma):
+    """(psi_ab, psi_ba) (kg/m^3) of a pair, g . r_ab = gdotr (m^2/s^2)."""
     psi = rho_a - rho_b
     if variant == DDT_FOURTAKAS:
-        psi -= hydrostatic_density_difference(gdotr, rho0, b, gamma)
-    return psi
+        ha, hb = hydrostatic_pair(gdotr, rho0, b, gamma)
+        return psi - ha, -psi - hb
+    return psi, -psi
 
 
 @nb.njit(cache=True, inline="always")

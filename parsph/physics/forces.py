@@ -59,7 +59,7 @@ from . import PAIR_MATH
 from ..kernels import dw
 from ..neighbours import separation
 from ..particles import FLUID, fluid_prefix
-from .continuity import DDT_NONE, density_difference, diffusion_factor, divergence_term
+from .continuity import DDT_NONE, density_differences, diffusion_factor, divergence_term
 from .correction import correction_matrix
 from .momentum import (
     pair_pressure,
@@ -387,7 +387,9 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                                             dw_r) - pair_pressure(pa_rho2, pb_rho2, dw_r))
                     if ddt != DDT_NONE:
                         k_ddt = diffusion_factor(ddt_coeff, r2, eta2, dw_r)
-                        gdotr = gx * rx + gy * ry + gz * rz
+                        psi_ab, psi_ba = density_differences(ddt, rho_a, rho_b,
+                                                             gx * rx + gy * ry + gz * rz, rho0,
+                                                             b, gamma)
                     if own:
                         if renorm:
                             cx, cy, cz = corrected(corr, ia, rx, ry, rz, renorm)
@@ -395,8 +397,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                         else:
                             dr += mb * div
                         if ddt != DDT_NONE:
-                            dr += vb * density_difference(ddt, rho_a, rho_b, gdotr, rho0, b,
-                                                          gamma) * k_ddt
+                            dr += vb * psi_ab * k_ddt
                         fac = mb * force
                         ax += fac * rx
                         ay += fac * ry
@@ -414,8 +415,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                         else:
                             drho[j] += ma * div
                         if ddt != DDT_NONE:
-                            drho[j] += va * density_difference(ddt, rho_b, rho_a, -gdotr, rho0, b,
-                                                               gamma) * k_ddt
+                            drho[j] += va * psi_ba * k_ddt
                         fac_b = ma * force
                         acc[j, 0] += fac_b * -rx
                         acc[j, 1] += fac_b * -ry

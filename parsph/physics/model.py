@@ -34,6 +34,11 @@ class Physics:
                              help="LES: strain rate of this step (a neighbour sweep of its own"
                                   " before the force pass) or of the previous step's force"
                                   " pass (one sweep per step, nu_T one step late)")
+    strain_every: int = param(1, "-", lo=1, hi=64,
+                              help="LES with strain_rate = previous: the force pass takes the"
+                                   " strain rate, and nu_T is renewed, every this many steps"
+                                   " (at the steps that are multiples of it); in between the"
+                                   " particles keep their nu_T")
     mixing_depth: float = param(0.0, "m", lo=0.0,
                                 help="LES: depth H of a bed mixing length kappa z sqrt(1 - z/H)"
                                      " over a flat bed at z = 0, used where it exceeds Cs h"

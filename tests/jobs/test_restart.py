@@ -20,7 +20,10 @@ def ckpt(out, step, name="dam_break"):
 @pytest.mark.parametrize("first,second,extra", [
     # by default the eddy viscosity of the next force pass travels in the checkpoint
     (2, 3, []), (3, 1, []), (1, 3, []),
-    (2, 3, ["--set", "strain_rate=current"])], ids=["2-3", "3-1", "1-3", "2-3-strain-current"])
+    (2, 3, ["--set", "strain_rate=current"]),
+    # nu_T renewed every 4 steps: the split at step 25 falls between two renewals
+    (2, 1, ["--set", "strain_every=4"])],
+    ids=["2-3", "3-1", "1-3", "2-3-strain-current", "2-1-strain-every-4"])
 def test_restart_on_other_rank_count_is_bit_for_bit(tmp_path, first, second, extra):
     split_run_is_whole(tmp_path, CASE + extra, first, second)
 

@@ -5,7 +5,11 @@ from fractions import Fraction
 
 import numpy as np
 
-from parsph.physics.continuity import SERIES_LIMIT, hydrostatic_density_difference
+from parsph.physics.continuity import (
+    SERIES_LIMIT,
+    hydrostatic_density_difference,
+    hydrostatic_pair,
+)
 
 RHO0, GAMMA, C0 = 1000.0, 7.0, 40.0
 B = RHO0 * C0 ** 2 / GAMMA
@@ -23,8 +27,9 @@ def exact(e, gamma=7, terms=60):
 
 
 def test_within_round_off_of_the_exact_value():
-    """Series and pow agree with the exact value: to 1e-15 of it below SERIES_LIMIT (where
-    pow(1 + e, 1/gamma) - 1 loses digits to cancellation), to 1e-13 above."""
+    """Series and pow agree with the exact value, for both particles of a pair (e and -e): to
+    1e-15 of it below SERIES_LIMIT (where pow(1 + e, 1/gamma) - 1 loses digits to
+    cancellation), to 1e-13 above."""
     worst_series, worst_pow = 0.0, 0.0
     es = np.concatenate([np.linspace(-0.05, 0.05, 1001), [1e-9, -1e-9, 1e-6, -3e-4]])
     for e in es:
@@ -34,7 +39,10 @@ def test_within_round_off_of_the_exact_value():
         if want == 0.0:
             continue
         got = hydrostatic_density_difference(gdotr, RHO0, B, GAMMA)
-        err = abs(got - want) / abs(want)
+        # the other particle's side of the pair, from the same odd and even parts
+        other = hydrostatic_pair(gdotr, RHO0, B, GAMMA)[1]
+        want_other = exact(Fraction(-e_used))
+        err = max(abs(got - want) / abs(want), abs(other - want_other) / abs(want_other))
         if abs(e_used) < SERIES_LIMIT:
             worst_series = max(worst_series, err)
             pow_err = abs(RHO0 * ((1.0 + e_used) ** (1.0 / GAMMA) - 1.0) - want) / abs(want)

@@ -56,12 +56,28 @@ def test_one_sweep_run_stays_close_to_two_sweeps(tmp_path):
     (which it would not if nu_T were lost between steps)."""
     runs = {}
     for name, extra in (("two", {"strain_rate": "current"}), ("one", {"strain_rate": "previous"}),
-                        ("laminar", {"les": False})):
+                        ("every 4", {"strain_every": 4}), ("laminar", {"les": False})):
         sim = api.run("dam_break", tmp_path / name, max_steps=120, dx=0.08, **extra)["sim"]
         o = sim.ps.owned
         runs[name] = sim.ps.v[o][np.argsort(sim.ps.id[o])]
     lag = np.linalg.norm(runs["one"] - runs["two"]) / np.linalg.norm(runs["two"])
     les = np.linalg.norm(runs["laminar"] - runs["two"]) / np.linalg.norm(runs["two"])
+    every = np.linalg.norm(runs["every 4"] - runs["two"]) / np.linalg.norm(runs["two"])
     print(f"velocity after 120 steps, relative L2: one sweep against two {lag:.2e}, "
-          f"laminar against LES {les:.2e}")
+          f"nu_T renewed every 4 steps {every:.2e}, laminar against LES {les:.2e}")
     assert 0.0 < lag < 0.1 * les
+    assert 0.0 < every < 0.1 * les
+
+
+def test_nu_t_renewed_at_the_multiples_of_strain_every(tmp_path):
+    """With strain_every = 4 the pass of the step from 120 to 121 renews nu_T, the next three
+    keep it, the one from 124 to 125 renews it again."""
+    nu = {}
+    for steps in (121, 124, 125):
+        sim = api.run("dam_break", tmp_path / str(steps), max_steps=steps, dx=0.08,
+                      strain_every=4)["sim"]
+        fluid = sim.ps.owned & (sim.ps.kind == FLUID)
+        nu[steps] = sim.ps.nu_t[fluid][np.argsort(sim.ps.id[fluid])]
+    assert np.count_nonzero(nu[121] > 0) > 0.5 * len(nu[121])
+    assert np.array_equal(nu[121], nu[124])
+    assert not np.array_equal(nu[124], nu[125])
