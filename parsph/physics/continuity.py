@@ -69,12 +69,6 @@ def hydrostatic_pair(gdotr, rho0, b, gamma):
 
 
 @nb.njit(cache=True, inline="always")
-def hydrostatic_density_difference(gdotr, rho0, b, gamma):
-    """rho_a^H - rho_b^H for g . r_ab = gdotr (m^2/s^2) (hydrostatic_pair's first)."""
-    return hydrostatic_pair(gdotr, rho0, b, gamma)[0]
-
-
-@nb.njit(cache=True, inline="always")
 def density_differences(variant, rho_a, rho_b, gdotr, rho0, b, gamma):
     """(psi_ab, psi_ba) (kg/m^3) of a pair, g . r_ab = gdotr (m^2/s^2)."""
     psi = rho_a - rho_b

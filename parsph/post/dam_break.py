@@ -36,6 +36,7 @@ header has H1 and H3 swapped (its first H column is x = 1.488), which `experimen
 """
 
 import dataclasses
+import functools
 import json
 from pathlib import Path
 
@@ -149,9 +150,15 @@ def _density_row(d):
 
 def snapshot_case(d):
     """The case of a snapshot with the parameters it ran with (a parameter the code no
-    longer has is left out)."""
-    cls = case_mod.load(d["attrs"]["case"])
-    stored = d["attrs"]["parameters"]["case"]
+    longer has is left out); made once for all the snapshots of a run."""
+    return _case(d["attrs"]["case"], json.dumps(d["attrs"]["parameters"]["case"], sort_keys=True))
+
+
+@functools.lru_cache(maxsize=8)
+def _case(name, parameters):
+    """The case `name` with its parameters given as JSON (the snapshot's)."""
+    cls = case_mod.load(name)
+    stored = json.loads(parameters)
     known = {f.name for f in dataclasses.fields(cls.Params)}
     return cls(from_dict(cls.Params, {k: v for k, v in stored.items() if k in known}))
 

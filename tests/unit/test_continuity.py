@@ -5,11 +5,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from parsph.physics.continuity import (
-    SERIES_LIMIT,
-    hydrostatic_density_difference,
-    hydrostatic_pair,
-)
+from parsph.physics.continuity import SERIES_LIMIT, hydrostatic_pair
 
 RHO0, GAMMA, C0 = 1000.0, 7.0, 40.0
 B = RHO0 * C0 ** 2 / GAMMA
@@ -38,9 +34,8 @@ def test_within_round_off_of_the_exact_value():
         want = exact(Fraction(e_used))
         if want == 0.0:
             continue
-        got = hydrostatic_density_difference(gdotr, RHO0, B, GAMMA)
-        # the other particle's side of the pair, from the same odd and even parts
-        other = hydrostatic_pair(gdotr, RHO0, B, GAMMA)[1]
+        # this particle's side of the pair and the other's, from the same odd and even parts
+        got, other = hydrostatic_pair(gdotr, RHO0, B, GAMMA)
         want_other = exact(Fraction(-e_used))
         err = max(abs(got - want) / abs(want), abs(other - want_other) / abs(want_other))
         if abs(e_used) < SERIES_LIMIT:
@@ -57,4 +52,4 @@ def test_within_round_off_of_the_exact_value():
 
 def test_below_the_vacuum_density():
     """A difference that the EOS cannot hold (1 + e <= 0) is -rho0, as before."""
-    assert hydrostatic_density_difference(-2.0 * B / RHO0, RHO0, B, GAMMA) == -RHO0
+    assert hydrostatic_pair(-2.0 * B / RHO0, RHO0, B, GAMMA)[0] == -RHO0
