@@ -45,10 +45,15 @@ U_bulk ~ 20 u_tau (Froude 0.6), c0 = 10 max(U_surface, sqrt(g H)).
 Reference: log law kappa = 0.41, C = 5.2; Nezu & Nakagawa (1993) intensities; DNS in
 ../shared/data/channel_mkm and channel_hoyas_jimenez.
 Run: mpirun -n 2 python -m parsph channel
-Cost: one eddy turnover H / u_tau = 3.2 s is about 32,000 steps at CFL 0.2 (c0 = 10.7 m/s),
-4e9 particle-steps, about 3.5 h on 2 cores (3.2e5 particle-steps/s of an H / dx = 24 run on
-2 ranks); the default t_end = 30 s is about 9 turnovers. At H / dx = 12 on 2H x 1H (4,320
-particles) a simulated second is about 3 min on one core.
+Time step: CFL 0.3 on h / (c0 + max|u|), nu_T renewed every 4 steps (`cfl`, `strain_every`):
+from CFL 0.2 to 0.42 and with nu_T every step or every 4, the figures at H / dx = 12 to 6 s
+(bed stress, fluctuation energy, pressure noise, the rolls at 2 s) stay within the spread of
+twins a 5 % step apart; at 0.5 the pressure noise grows (docs/validation/channel.md, "The
+time step and the eddy viscosity's renewal"). 1.7 times less wall time than CFL 0.2 with nu_T
+every step.
+Cost: one eddy turnover H / u_tau = 3.2 s is about 21,000 steps at CFL 0.3 (c0 = 9.9 m/s),
+2.6e9 particle-steps at the seed's size; the default t_end = 30 s is about 9 turnovers. At
+H / dx = 12 on 2H x 1H (4,320 particles) a simulated second is about 50 s on one core.
 """
 
 import math
@@ -99,6 +104,9 @@ class Params:
     perturbation: float = param(0.0, "u_tau", lo=0.0, hi=5.0,
                                 help="amplitude of the divergence-free start-up rolls")
     c0: float = param(0.0, "m/s", lo=0.0, help="speed of sound (0: 10 max(U_surface, sqrt(gH)))")
+    cfl: float = param(0.3, lo=0.0, hi=1.0, lo_open=True, help="time-step safety factor")
+    strain_every: int = param(4, lo=1, hi=64, help="nu_T renewed every this many steps (the"
+                              " strain rate of the force pass, one sweep per step)")
     stats_start: float = param(10.0, "s", lo=0.0, help="start of the averaging (statistics.h5)")
     t_end: float = param(30.0, "s", lo=0.0, help="end time")
 
@@ -161,7 +169,8 @@ class Channel(Case):
                        mixing_depth=p.depth if p.sgs_length == "mixing" else 0.0,
                        still_depth=p.depth if p.still_pressure else 0.0,
                        wall_law=p.wall_law != "no_slip",
-                       wall_sample=1.0 if p.wall_law == "sampled" else 0.0)
+                       wall_sample=1.0 if p.wall_law == "sampled" else 0.0,
+                       cfl=p.cfl, strain_every=p.strain_every)
 
     def extent(self):
         p = self.p

@@ -119,22 +119,23 @@ def test_channel_statistics_new_window_on_restart(tmp_path):
     equal, bit for bit, those of a whole run that started averaging at that time."""
     case = ["channel", "--set", "dx=0.008333333333333333", "--set", "lx=2", "--set", "ly=1"]
     whole, split = tmp_path / "whole", tmp_path / "split"
-    r = mpirun(2, *case, "--set", "stats_start=0.03", "--max-steps", "200", "--out", str(whole),
+    # the restart at step 100 (t = 0.031 s at the case's CFL 0.3) comes before the new window
+    r = mpirun(2, *case, "--set", "stats_start=0.045", "--max-steps", "200", "--out", str(whole),
                cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     r = mpirun(2, *case, "--set", "stats_start=0.01", "--max-steps", "100", "--out", str(split),
                cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     first = profiles.read(split / "statistics.h5")[1]
-    assert first["samples"] >= 1 and first["window"][0] < 0.03
-    r = mpirun(2, *case, "--set", "stats_start=0.03", "--max-steps", "200", "--out", str(split),
+    assert first["samples"] >= 1 and first["window"][0] < 0.045
+    r = mpirun(2, *case, "--set", "stats_start=0.045", "--max-steps", "200", "--out", str(split),
                "--restart", "latest", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert "a new averaging window from t = 0.03 s" in r.stderr
+    assert "a new averaging window from t = 0.045 s" in r.stderr
     a, aa = profiles.read(whole / "statistics.h5")
     b, ab = profiles.read(split / "statistics.h5")
     assert aa["samples"] == ab["samples"] >= 2
-    assert aa["window"][0] >= 0.03 - 1e-12
+    assert aa["window"][0] >= 0.045 - 1e-12
     for name in a:
         assert np.array_equal(a[name], b[name], equal_nan=True), name
     for key in ("wall_stress", "u_tau", "window"):
