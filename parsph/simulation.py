@@ -234,10 +234,26 @@ class Simulation:
         self.run_id = attrs.get("run_id") or None
         self.n_global = int(attrs["particles"])
         self._check_restart_particles(attrs)
+        self._log_changed_physics(attrs)
         self.restored_attrs = attrs  # the rest (statistics) is the runner's
         self.nu_t_known = True
         owned = self.rebalance(owned)
         self._assemble(owned)
+
+    def _log_changed_physics(self, attrs):
+        """Warn when this run's resolved physics differs from the checkpoint's (a --set, or a
+        default that changed in the code since the checkpoint was written): the run goes on
+        with this run's, and its answers are no longer those of the run it continues."""
+        if "parameters" not in attrs:
+            return
+        stored = json.loads(attrs["parameters"]).get("physics", {})
+        now = dataclasses.asdict(self.phys)
+        changed = [f"{k} {stored[k]!r} -> {v!r}" for k, v in now.items()
+                   if k in stored and stored[k] != v]
+        added = [f"{k} = {v!r}" for k, v in now.items() if k not in stored]
+        if changed or added:
+            log.warning("the physics differs from the checkpoint's: %s; the run continues with "
+                        "this run's", "; ".join(changed + [f"new: {a}" for a in added]))
 
     def _check_restart_particles(self, attrs):
         """Refuse (ConfigError on every rank) parameters that change the case's particles:

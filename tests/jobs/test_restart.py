@@ -158,3 +158,5 @@ def test_restart_refuses_parameters_that_change_the_particles(tmp_path):
                "--restart", "latest", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "restarted from" in r.stderr
+    # the changed physics is said once (rank 0), with the values before and after
+    assert r.stderr.count("the physics differs from the checkpoint's: cs 0.12 -> 0.1;") == 1
