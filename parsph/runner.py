@@ -41,6 +41,18 @@ def _fmt_eta(seconds):
     return f"{seconds // 3600}:{seconds % 3600 // 60:02d}:{seconds % 60:02d}"
 
 
+def progress_line(t, t_end, step, dt, steps, simulated, wall):
+    """The progress report at time t (s) of a run to t_end (the share of the whole run, a
+    restarted one's too), with the rate and the ETA from the last interval: `steps` steps and
+    `simulated` seconds in `wall` seconds, so that the first steps' compilation, a pause or
+    a busier machine earlier in the run do not stay in them."""
+    frac = t / max(t_end, 1e-300)
+    rate = steps / wall if wall > 0 else 0.0
+    eta = (t_end - t) * wall / simulated if simulated > 0 else float("nan")
+    return (f"t = {t:.5g} s ({100 * min(frac, 1.0):.1f}%)  step {step}  dt = {dt:.3g} s  "
+            f"{rate:.1f} steps/s  ETA {_fmt_eta(eta) if eta == eta else '?'}")
+
+
 def next_on_grid(t, every):
     """The first multiple of `every` (s) after time t: snapshots, probes and checkpoints fall
     on the same times whether or not a run was restarted in between."""
@@ -318,7 +330,7 @@ class Runner:
                 self.average()
             self.snapshot()
             self.probe()
-        step0, t_start = sim.step, sim.t
+        step0 = sim.step
         inf = float("inf")
         next_out = next_on_grid(sim.t, o.output_every) if o.output_every > 0 else inf
         next_probe = next_on_grid(sim.t, o.probe_every) if o.probe_every > 0 else sim.t
@@ -326,6 +338,7 @@ class Runner:
         every = self.averager.spec.every if self.averager is not None else 0.0
         next_stat = next_on_grid(sim.t, every) if every > 0 else inf
         last_report = loop0 = time.perf_counter()
+        last_step, last_t = sim.step, sim.t
         while not self.done() and not sim.stop_agreed:
             dt = sim.dt
             sim.advance()
@@ -347,13 +360,10 @@ class Runner:
                 next_ckpt = next_on_grid(sim.t, o.checkpoint_every)
             now = time.perf_counter()
             if now - last_report >= o.progress_every:
-                last_report = now
-                rate = (sim.step - step0) / (now - loop0)
-                frac = (sim.t - t_start) / max(o.t_end - t_start, 1e-300)
-                eta = (now - loop0) * (1 - frac) / frac if frac > 0 else float("nan")
-                log.info("t = %.5g s (%.1f%%)  step %d  dt = %.3g s  %.1f steps/s  ETA %s",
-                         sim.t, 100 * min(frac, 1.0), sim.step, sim.dt, rate,
-                         _fmt_eta(eta) if eta == eta else "?")
+                log.info("%s", progress_line(sim.t, o.t_end, sim.step, sim.dt,
+                                             sim.step - last_step, sim.t - last_t,
+                                             now - last_report))
+                last_report, last_step, last_t = now, sim.step, sim.t
         wall_loop = time.perf_counter() - loop0
         if self.last_snapshot_step != sim.step:
             self.snapshot()
