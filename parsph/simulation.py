@@ -338,13 +338,16 @@ class Simulation:
     def model(self):
         """The Model record of the passes (records.py) for this evaluation."""
         ph = self.phys
-        return Model(ph.dim, ph.h, self.kern, self.sig, ph.nu, ph.rho0, ph.c0, self.b, ph.gamma,
-                     ph.p_background, ph.gx, ph.gy, ph.gz, ph.fx, ph.fy, ph.fz, DDT[ph.ddt],
-                     ph.delta, self.adami, wall_mode(ph.wall_law, ph.wall_normal_viscosity),
-                     ph.dx, ph.p_background if ph.wall_pressure_floor else -math.inf,
-                     ph.wall_sample * ph.h, self.slabs.axis, ph.shifting,
-                     self.umax, ph.renormalise, ph.cs, False, ph.mixing_depth,
-                     ph.still_depth)
+        return Model(dim=ph.dim, h=ph.h, kern=self.kern, sig=self.sig,
+                     nu0=ph.nu, rho0=ph.rho0, c0=ph.c0, b=self.b, gamma=ph.gamma,
+                     pb=ph.p_background, gx=ph.gx, gy=ph.gy, gz=ph.gz, fx=ph.fx, fy=ph.fy,
+                     fz=ph.fz, ddt=DDT[ph.ddt], delta=ph.delta, adami=self.adami,
+                     wall_law=wall_mode(ph.wall_law, ph.wall_normal_viscosity), dx=ph.dx,
+                     p_floor=ph.p_background if ph.wall_pressure_floor else -math.inf,
+                     wall_sample=ph.wall_sample * ph.h, slab_axis=self.slabs.axis,
+                     shift_a=ph.shifting, shift_u=self.umax, renorm=ph.renormalise,
+                     cs=ph.cs, strain_in_pass=False, mixing_depth=ph.mixing_depth,
+                     still_depth=ph.still_depth)
 
     def _late_update(self, names):
         assert set(names) <= set(HALO_LATE)
