@@ -17,7 +17,13 @@ velocity on a vertical and a horizontal slice, as in the seed) and DIR/metrics.j
   deviation over 0.1 < y/H < 0.6 (20 %);
 - the fluctuations' energy over the averaging window: the ratio of its mean over the last
   third to that over the first third (sustained turbulence: not below 1 by much);
-- the averaging window in eddy turnovers H / u_tau and in flow-throughs Lx / U_b.
+- the averaging window in eddy turnovers H / u_tau and in flow-throughs Lx / U_b;
+- whether the window is statistically steady: the shear stress that the mean profiles
+  carry, ((nu + <nu_T>) dU/dz - <u'w'>) over the balance u_tau^2 (1 - y/H), at y/H = 0.25,
+  0.5 and 0.75 (1 in equilibrium; the pair pressure's share, which only `post pair_stress`
+  sees, is not in it), and the bulk velocity's rate of change over the window (a straight
+  line fitted to bulk.csv) over g sin(theta) = u_tau^2 / H (0 in equilibrium, 1 for water
+  that no stress holds back).
 
 y is measured from the bed (z = 0), u_tau is that of the case, sqrt(g H sin(theta)), and
 the profiles' own u_tau (from the mean wall stress) is reported beside it.
@@ -121,6 +127,10 @@ def metrics(out_dir):
     res["fluctuation_energy_last_over_first_third"] = (
         float(np.mean(energy[-third:]) / np.mean(energy[:third]))
         if len(energy) >= 3 and np.mean(energy[:third]) > 0 else None)
+    res["stress_carried_over_balance"] = carried_stress(data, filled, nu, u_tau, h)
+    res["bulk_acceleration_over_g_sin"] = (
+        float(np.polyfit(bulk["time_s"][in_window], bulk["bulk_velocity_ms"][in_window], 1)[0]
+              / (u_tau ** 2 / h)) if in_window.sum() >= 3 else None)
     res["bulk_velocity_window"] = ub
     res["bulk_over_u_tau"] = ub / u_tau if ub > 0 else np.nan
     res["targets"] = {
@@ -130,6 +140,21 @@ def metrics(out_dir):
                                      default=None), "intensity_rel"),
     }
     return res, data, attrs, bulk
+
+
+STRESS_HEIGHTS = (0.25, 0.5, 0.75)  # y / H
+
+
+def carried_stress(data, filled, nu, u_tau, h):
+    """{y/H: ((nu + <nu_T>) dU/dz - <u'w'>) / (u_tau^2 (1 - y/H))} at STRESS_HEIGHTS, from
+    the bins under the surface (linear between bin centres). The viscous part is the mean
+    viscosity times the mean shear (their correlation left out)."""
+    y = data["z"][filled]
+    if len(y) < 3:
+        return {f"{eta:g}": None for eta in STRESS_HEIGHTS}
+    carried = (nu + data["nu_t"][filled]) * np.gradient(data["u"][filled], y) - data["uw"][filled]
+    return {f"{eta:g}": float(np.interp(eta * h, y, carried) / (u_tau ** 2 * (1.0 - eta)))
+            for eta in STRESS_HEIGHTS}
 
 
 def _target(value, name):
@@ -249,11 +274,14 @@ def table(rows):
     """figures_of_merit.md from {label: (settings, metrics)}."""
     head = ("| run | wall law | Cs | H/dx | domain | window (s) | turnovers | U_b / u_tau | "
             "tau_w / (rho g H sin) | U+ worst vs log law | u', v', w' worst vs N&N | "
-            "E' last / first third |")
+            "E' last / first third | stress carried at y/H 0.25, 0.5, 0.75 | "
+            "dU_b/dt / g sin |")
     lines = ["# Channel runs: figures of merit", "",
              "Targets: wall stress within 3 %, U+ within 10 % of the log law for "
              "30 < y+ < 0.2 Re_tau, intensities within 20 % of Nezu & Nakagawa for "
-             "0.1 < y/H < 0.6, the fluctuations' energy not decaying (ratio near 1).", "",
+             "0.1 < y/H < 0.6, the fluctuations' energy not decaying (ratio near 1). "
+             "Steady: the stress carried by the mean profiles near 1 of the balance "
+             "(without the pair pressure's share), dU_b/dt near 0.", "",
              head, "|" + "---|" * (head.count("|") - 1)]
     for label, (st, m) in rows.items():
         w = m["intensity_worst_rel"]
@@ -263,7 +291,9 @@ def table(rows):
             f"{_fmt(m['bulk_over_u_tau'], '.2f')} | {_fmt(m['wall_stress_over_gHsin'])} | "
             f"{_fmt(m['u_plus_worst_rel'])} | "
             f"{', '.join(_fmt(w[k], '.2f') for k in ('u', 'v', 'w'))} | "
-            f"{_fmt(m['fluctuation_energy_last_over_first_third'])} |")
+            f"{_fmt(m['fluctuation_energy_last_over_first_third'])} | "
+            f"{', '.join(_fmt(v, '.2f') for v in m['stress_carried_over_balance'].values())} | "
+            f"{_fmt(m['bulk_acceleration_over_g_sin'])} |")
     return "\n".join(lines) + "\n"
 
 

@@ -122,6 +122,16 @@ def test_channel_figures_and_metrics(tmp_path):
     assert m["u_plus_worst_rel"] < 0.05
     assert 0.5 < m["wall_stress_over_gHsin"] < 1.5
     assert set(m["targets"]) == {"wall_stress_rel", "u_plus_rel", "intensity_rel"}
+    # the layer's momentum: only gravity along the slope and the bed act on the water, so
+    # the bulk velocity's rate over the window is g sin(theta) less the mean wall stress
+    accel, deficit = m["bulk_acceleration_over_g_sin"], 1.0 - m["wall_stress_over_gHsin"]
+    carried = m["stress_carried_over_balance"]
+    print(f"dU_b/dt / g sin {accel:.4f} against 1 - tau_w / (rho g H sin) {deficit:.4f}; "
+          f"stress carried at y/H 0.25 / 0.5 / 0.75: "
+          + " / ".join(f"{v:.3f}" for v in carried.values()))
+    assert abs(accel - deficit) < 0.02
+    # Smagorinsky's nu_T at this spacing is a few per cent of the mixing length's
+    assert set(carried) == {"0.25", "0.5", "0.75"} and max(carried.values()) < 0.5
     # a comparison with a run that kept only its tables (statistics.h5, bulk.csv)
     other = tmp_path / "own"
     api.run("channel", other, max_steps=60, output_every=0.01, dx=0.1 / 12, lx=1.0, ly=1.0,
@@ -133,6 +143,22 @@ def test_channel_figures_and_metrics(tmp_path):
     rows = (out / "figures_of_merit.md").read_text().splitlines()
     assert rows[-2].startswith("| ch | sampled | 0.12 | 12 | 1H x 1H |")
     assert rows[-1].startswith("| own u | log_law | 0.12 | 12 | 1H x 1H |")
+
+
+def test_channel_mixing_length_carries_the_balance(tmp_path):
+    """From the log-law start the bed mixing length's eddy viscosity (sgs_length = mixing,
+    nu_T = (kappa z)^2 (1 - z/H) |dU/dz|) carries the balance u_tau^2 (1 - z/H) by itself,
+    and the metrics say so."""
+    from parsph.post import channel
+    out = tmp_path / "mix"
+    api.run("channel", out, max_steps=60, output_every=0.01, dx=0.1 / 12, lx=1.0, ly=1.0,
+            stats_start=0.0, sgs_length="mixing")
+    carried = channel.metrics(out)[0]["stress_carried_over_balance"]
+    print("stress carried at y/H 0.25 / 0.5 / 0.75: "
+          + " / ".join(f"{v:.3f}" for v in carried.values()))
+    # 1.13 / 1.03 / 1.02 here: the bins' central differences of the log profile read its
+    # slope 4 % high three spacings over the bed, and nu_T takes the SPH gradient's too
+    assert all(abs(v - 1.0) < 0.2 for v in carried.values())
 
 
 def test_rolls_table_and_figure(tmp_path):
