@@ -39,6 +39,7 @@ from .physics.forces import force_evaluation
 from .physics.records import Carried, Model, Rates, cells_of, rows_of
 from .physics.turbulence import eddy_viscosity_pass
 from .physics.wall_function import mode as wall_mode
+from .physics.wall_function import psi_depth
 from .physics.walls import generalised_wall_pass
 
 log = logging.getLogger(__name__)
@@ -86,6 +87,8 @@ class Simulation:
                    float(self.grid.size[self.slab_axis]))
         self.kern = KERNELS[phys.kernel]
         self.sig = sigma(self.kern, phys.dim, phys.h)
+        # the wall function's share of its stress per near-wall layer, on the case's lattice
+        self.psi_depth = psi_depth(self.kern, phys.h / phys.dx, phys.dim)
         self.b = phys.rho0 * phys.c0 ** 2 / phys.gamma
         self.adami = phys.wall == "adami"
         # the strain rate of the Smagorinsky model is taken in the previous step's force pass
@@ -345,6 +348,7 @@ class Simulation:
                      wall_law=wall_mode(ph.wall_law, ph.wall_normal_viscosity), dx=ph.dx,
                      p_floor=ph.p_background if ph.wall_pressure_floor else -math.inf,
                      wall_sample=ph.wall_sample * ph.h, slab_axis=self.slabs.axis,
+                     psi_depth=self.psi_depth,
                      shift_a=ph.shifting, shift_u=self.umax, renorm=ph.renormalise,
                      cs=ph.cs, strain_in_pass=False, mixing_depth=ph.mixing_depth,
                      still_depth=ph.still_depth)

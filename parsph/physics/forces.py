@@ -230,6 +230,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
         shift_u = model.shift_u
         shifting = SHIFTING
         wall_sample = model.wall_sample
+        psi_depth = model.psi_depth
         dx = model.dx
         mixing_depth = model.mixing_depth
         lc2 = (model.cs * h) * (model.cs * h)
@@ -446,17 +447,16 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                         # the seed's point M, wall_sample further from the wall (wall_function.py)
                         axis, side = normal_axis(gp0, gp1, gp2)
                         if axis != model.slab_axis:
-                            us0, us1, us2, sampled = sampled_velocity(rows, cells, dim, a, axis,
-                                                                      side, wall_sample, h, kern,
-                                                                      sig)
+                            us0, us1, us2, sampled, y_m = sampled_velocity(
+                                rows, cells, dim, a, axis, side, wall_sample,
+                                wall_distance(wsum[sa, 3], 0.5 * dx), h, kern, sig)
                     if sampled:
-                        y_m = wall_distance(wsum[sa, 3], 0.5 * dx) + wall_sample
                         fx, fy, fz = sampled_shear(us0, us1, us2, axis,
                                                    math.sqrt(gp0 * gp0 + gp1 * gp1 + gp2 * gp2),
-                                                   y_m, nu0)
+                                                   psi_depth, y_m, nu0)
                     else:
                         fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2,
-                                                wsum[sa, 3], 0.5 * dx, nu0)
+                                                psi_depth, wsum[sa, 3], 0.5 * dx, nu0)
                     nx, ny, nz = normal_part(wsum[sa, 4], wsum[sa, 5], wsum[sa, 6], gp0, gp1, gp2)
                     acc[a, 0] += fx + nx
                     acc[a, 1] += fy + ny

@@ -47,6 +47,7 @@ Model = namedtuple("Model", [
     "adami", "wall_law", "dx",  # walls: generalised boundary, wall-function mode, spacing
     "p_floor",  # generalised walls: lowest wall pressure (Pa; -inf: no floor)
     "wall_sample", "slab_axis",  # wall function: height of M over the particle (m; 0: none)
+    "psi_depth",  # wall function: the lattice's sum of |grad psi| dx next to a wall (wall_function)
     "shift_a", "shift_u", "renorm",  # particle shifting, Bonet-Lok corrected continuity
     "cs", "strain_in_pass",  # Smagorinsky constant; strain rate from this force pass
     "mixing_depth",  # LES: depth of the bed mixing length (m; 0: the length is Cs h)

@@ -17,9 +17,11 @@ How it enters the force pass (forces.py), for a fluid particle a with wall neigh
 - psi_a = sum_w V_w W_aw is the solid fraction; its gradient points into the wall, so the
   wall normal is n = -grad psi / |grad psi|; u_t = u_a - (u_a . n) n, U = |u_t|;
 - y = r_min - dx/2: the wall surface is half a spacing in front of the first wall layer;
-- du_a/dt gets -(u_tau^2 |grad psi_a| / PSI_DEPTH) u_t / U: across the fluid next to a
-  flat wall, sum over the layers of |grad psi| dx equals PSI_DEPTH, so the force per unit
-  wall area sums to rho u_tau^2 (measured in tests/unit/test_wall_function.py);
+- du_a/dt gets -(u_tau^2 |grad psi_a| / D) u_t / U, D = model.psi_depth the sum over the
+  fluid layers next to a flat wall of |grad psi| dx on the case's lattice (`psi_depth`;
+  the continuum's integral of |d psi / dn| is 1/2, the lattice's 0.4894 with the Wendland
+  kernel at h = 1.3 dx), so that the force per unit wall area sums to rho u_tau^2
+  (tests/unit/test_wall_function.py: to 1e-4 over the log-law profile);
 - the fluid-wall viscous term is dropped (WALL_LAW_TANGENTIAL), or only its component along
   the wall normal is kept (WALL_LAW_NORMAL_VISCOSITY: the viscous resistance to motion
   towards and away from the wall stays, the tangential stress is the log law's), and walls
@@ -36,7 +38,12 @@ Where U is sampled (Physics.wall_sample):
   normal n is the coordinate axis nearest to -grad psi (exact for the axis-aligned walls of
   parsph's cases), so that M shares the particle's coordinates along the other axes: along
   the slab axis M would need neighbours beyond the one-cell halo, and there (walls normal
-  to the slab axis) the particle's own velocity is used. The seed also gives the edge
+  to the slab axis) the particle's own velocity is used. The log law is solved at the
+  neighbours' geometric-mean wall distance y_M = exp(<ln y>_M), their Shepard mean of
+  ln y: the Shepard mean of a log-law profile is the law's value there, exactly, whatever
+  the arrangement (the bed cuts the lower part of M's kernel, and the profile is concave:
+  at M's own height, 1.8 dx for the first layer where y_M = 1.64 dx, u_tau came out 1.2 %
+  low; docs/validation/channel.md, "The wall function's own bias"). The seed also gives the edge
   particles the log-law velocity at delta as their wall-side condition; here the stress
   itself is applied (the DESIGN.md route): a wall-side velocity alone transmits only
   (nu + nu_T)(u_a - u_edge)/delta, and near the bed the Smagorinsky nu_T = (Cs h)^2 |S| is
@@ -48,7 +55,7 @@ import math
 
 import numba as nb
 
-from ..kernels import w
+from ..kernels import dw, sigma, w
 from ..neighbours import point_cell
 from ..particles import FLUID
 
@@ -60,7 +67,31 @@ WALL_LAW_NORMAL_VISCOSITY = 2  # log-law stress, and the wall-normal part of the
 KAPPA = 0.41
 C_LOG = 5.2
 Y_PLUS_SUBLAYER = 11.06  # where u+ = y+ meets the log law for kappa = 0.41, C = 5.2
-PSI_DEPTH = 0.5  # integral of |d psi/dn| over the fluid side of a flat wall (psi = 1/2 at the face)
+
+
+def psi_depth(kern, h_over_dx, dim):
+    """Sum over the fluid layers next to a flat wall of |grad psi| dx, psi_a = sum_w V_w W_aw
+    the solid fraction, on the cubic lattice of spacing dx that the cases are built on (fluid
+    and wall layers at (k + 1/2) dx either side of the face, the wall as deep as the kernel's
+    support): the share of the wall stress that a fluid particle takes is its |grad psi| dx
+    over this sum. Dimensionless; 1/2 in the continuum."""
+    h = h_over_dx
+    reach = int(math.ceil(2.0 * h)) + 1
+    sig = sigma(kern, dim, h)
+    lateral = range(-reach, reach + 1)
+    total = 0.0
+    for layer in range(reach):
+        zf = layer + 0.5
+        g = 0.0
+        for k in range(reach):
+            rz = zf + k + 0.5  # to the wall row at -(k + 1/2)
+            for i in lateral:
+                for j in (lateral if dim == 3 else (0,)):
+                    r = math.sqrt(i * i + j * j + rz * rz)
+                    if 0.0 < r < 2.0 * h:
+                        g += dw(r, h, kern, sig) / r * rz
+        total += abs(g)
+    return total
 
 
 @nb.njit(cache=True)
@@ -97,22 +128,24 @@ def wall_distance(r_min, half_dx):
 
 
 @nb.njit(cache=True, inline="always")
-def log_law_stress(tx, ty, tz, g, y, nu):
+def log_law_stress(tx, ty, tz, g, depth, y, nu):
     """Acceleration (m/s^2) of the log-law wall stress against the tangential velocity
     (tx, ty, tz) found at the distance y (m) from the wall, on a fluid particle whose
-    |grad psi| is g (its share of the stress, module docstring)."""
+    |grad psi| is g (1/m): its share of the stress is g dx / depth, depth = psi_depth()
+    (module docstring)."""
     speed = math.sqrt(tx * tx + ty * ty + tz * tz)
     if speed == 0.0 or g == 0.0:
         return 0.0, 0.0, 0.0
     ut = friction_velocity(speed, y, nu)
-    f = -ut * ut * g / PSI_DEPTH / speed
+    f = -ut * ut * g / depth / speed
     return f * tx, f * ty, f * tz
 
 
 @nb.njit(cache=True, inline="always")
-def wall_shear(vx, vy, vz, gx, gy, gz, r_min, half_dx, nu):
+def wall_shear(vx, vy, vz, gx, gy, gz, depth, r_min, half_dx, nu):
     """Acceleration (m/s^2) of the log-law wall stress on a fluid particle of velocity v,
-    grad psi = (gx, gy, gz) from its wall neighbours, nearest wall particle at r_min."""
+    grad psi = (gx, gy, gz) from its wall neighbours, nearest wall particle at r_min; depth
+    as in log_law_stress."""
     g = math.sqrt(gx * gx + gy * gy + gz * gz)
     if g == 0.0:
         return 0.0, 0.0, 0.0
@@ -120,17 +153,18 @@ def wall_shear(vx, vy, vz, gx, gy, gz, r_min, half_dx, nu):
     ny = -gy / g
     nz = -gz / g
     vn = vx * nx + vy * ny + vz * nz
-    return log_law_stress(vx - vn * nx, vy - vn * ny, vz - vn * nz, g,
+    return log_law_stress(vx - vn * nx, vy - vn * ny, vz - vn * nz, g, depth,
                           wall_distance(r_min, half_dx), nu)
 
 
 @nb.njit(cache=True, inline="always")
-def sampled_shear(ux, uy, uz, axis, g, y, nu):
+def sampled_shear(ux, uy, uz, axis, g, depth, y, nu):
     """Acceleration (m/s^2) of the log-law wall stress on a fluid particle whose wall normal
     is coordinate axis `axis` and whose |grad psi| is g, from the velocity (ux, uy, uz)
-    sampled at the distance y (m) from the wall (its tangential part: the other two axes)."""
+    sampled at the distance y (m) from the wall (its tangential part: the other two axes);
+    depth as in log_law_stress."""
     return log_law_stress(0.0 if axis == 0 else ux, 0.0 if axis == 1 else uy,
-                          0.0 if axis == 2 else uz, g, y, nu)
+                          0.0 if axis == 2 else uz, g, depth, y, nu)
 
 
 @nb.njit(cache=True, inline="always")
@@ -156,9 +190,12 @@ def local_cell(px, py, pz, cells, dim):
 
 
 @nb.njit(cache=True, inline="always")
-def sampled_velocity(rows, cells, dim, a, axis, side, height, h, kern, sig):
+def sampled_velocity(rows, cells, dim, a, axis, side, height, y_a, h, kern, sig):
     """<u>_M (m/s), the Shepard interpolation of the fluid velocity at r_M = r_a + side *
-    height * e_axis, and whether M had fluid neighbours in the rank's rows."""
+    height * e_axis, whether M had fluid neighbours in the rank's rows, and the height (m)
+    at which to read it: exp(<ln y>_M), the Shepard mean of the neighbours' wall distances
+    y_f = y_a + side (x_f - x_a) along the axis (y_a: the particle's own, m; at least y_a / 4,
+    for a neighbour that has come closer to the wall than that)."""
     x = rows.x
     v = rows.v
     rho = rows.rho
@@ -170,9 +207,10 @@ def sampled_velocity(rows, cells, dim, a, axis, side, height, h, kern, sig):
     pz = x[a, 2] + (side * height if axis == 2 else 0.0)
     c = local_cell(px, py, pz, cells, dim)
     if c < 0:
-        return 0.0, 0.0, 0.0, False
+        return 0.0, 0.0, 0.0, False, 0.0
     r2max = 4.0 * h * h
     sw = 0.0
+    sl = 0.0
     su0 = su1 = su2 = 0.0
     for k in range(9):
         for f in range(ranges[c, k, 0], ranges[c, k, 1]):
@@ -189,9 +227,10 @@ def sampled_velocity(rows, cells, dim, a, axis, side, height, h, kern, sig):
             su0 += v[f, 0] * wf
             su1 += v[f, 1] * wf
             su2 += v[f, 2] * wf
+            sl += wf * math.log(max(y_a + side * (x[f, axis] - x[a, axis]), 0.25 * y_a))
     if sw == 0.0:
-        return 0.0, 0.0, 0.0, False
-    return su0 / sw, su1 / sw, su2 / sw, True
+        return 0.0, 0.0, 0.0, False, 0.0
+    return su0 / sw, su1 / sw, su2 / sw, True, math.exp(sl / sw)
 
 
 @nb.njit(cache=True, inline="always")

@@ -15,10 +15,10 @@ from parsph.physics.records import Model, Rates, cells_of, rows_of
 from parsph.physics.wall_function import (
     C_LOG,
     KAPPA,
-    PSI_DEPTH,
     WALL_LAW_TANGENTIAL,
     Y_PLUS_SUBLAYER,
     friction_velocity,
+    psi_depth,
 )
 
 NU = 1e-6
@@ -60,7 +60,8 @@ def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_ax
                   b=1000.0 * 20.0 ** 2 / 7, gamma=7.0, pb=0.0, gx=0.0, gy=0.0, gz=0.0, fx=0.0, fy=0.0,
                   fz=0.0, ddt=DDT_NONE,
                   delta=0.0, adami=True, wall_law=WALL_LAW_TANGENTIAL, dx=dx, p_floor=0.0,
-                  wall_sample=wall_sample * h, slab_axis=slab_axis, shift_a=0.0,
+                  wall_sample=wall_sample * h, slab_axis=slab_axis,
+                  psi_depth=psi_depth(kern, h / dx, 3), shift_a=0.0,
                   shift_u=0.0, renorm=False, cs=0.0, strain_in_pass=False,
                   mixing_depth=0.0, still_depth=0.0)
     wall = np.zeros((len(rows), 3))
@@ -84,6 +85,7 @@ def test_stream_feels_the_log_law_stress():
     walls = np.flatnonzero(rows.kind == WALL)
     expected = 0.0
     depth = 0.0
+    lattice = psi_depth(kern, h / dx, 3)
     for z in np.unique(np.round(rows.x[fluid, 2], 12)):
         a = np.flatnonzero(fluid & (np.abs(rows.x[:, 2] - z) < 1e-9))[0]
         r = rows.x[a] - rows.x[walls]
@@ -94,14 +96,25 @@ def test_stream_feels_the_log_law_stress():
         y = max(dist[near].min() - 0.5 * dx, 0.25 * dx) if near.any() else None
         if y is not None:
             depth += abs(g[2]) * dx
-            expected += 1000.0 * friction_velocity(speed, y, NU) ** 2 * abs(g[2]) * dx / PSI_DEPTH
+            expected += 1000.0 * friction_velocity(speed, y, NU) ** 2 * abs(g[2]) * dx / lattice
     tau = 1000.0 * friction_velocity(speed, 0.5 * dx, NU) ** 2
-    print(f"sum of |grad psi| dx over the layers {depth:.4f} (PSI_DEPTH {PSI_DEPTH}); wall "
+    print(f"sum of |grad psi| dx over the layers {depth:.6f} (psi_depth {lattice:.6f}); wall "
           f"stress {-force[0]:.3f} Pa, rho u_tau^2 at y = dx/2: {tau:.3f} Pa; normal {force[2]:.1e}")
-    assert abs(depth / PSI_DEPTH - 1) < 0.03
+    # the share of the stress that the case's lattice gives each layer sums to one
+    assert abs(depth / lattice - 1) < 1e-9
     assert abs(-force[0] / expected - 1) < 1e-9
     assert 0.85 < -force[0] / tau < 1.0
     assert abs(force[1]) < 1e-9 * abs(force[0]) and abs(force[2]) < 1e-9 * abs(force[0])
+
+
+def test_psi_depth_is_the_continuum_half_on_wide_kernels():
+    """The lattice's sum of |grad psi| dx next to a wall: 0.489 at h = 1.3 dx (Wendland),
+    towards the continuum's 1/2 as the kernel covers more layers."""
+    kern = NAMES["wendland"]
+    narrow, wide = psi_depth(kern, 1.3, 3), psi_depth(kern, 2.0, 3)
+    print(f"psi_depth: {narrow:.5f} at h = 1.3 dx, {wide:.5f} at 2 dx (3-D); "
+          f"{psi_depth(kern, 1.3, 2):.5f} at 1.3 dx in 2-D")
+    assert 0.48 < narrow < 0.495 and abs(wide - 0.5) < 1e-3
 
 
 def log_profile(u_tau):
@@ -125,11 +138,12 @@ def test_sampled_velocity_gives_the_log_law_stress():
         print(f"wall_sample {sample} h: wall stress / rho u_tau^2 = {out[sample]:.4f}; "
               f"normal {force[2]:.1e} Pa")
         assert abs(force[1]) < 1e-9 * abs(force[0]) and abs(force[2]) < 1e-9 * abs(force[0])
-    # the sum of |grad psi| dx over the layers is PSI_DEPTH to 3 % (the test above); the
-    # Shepard interpolation of the concave profile at M, whose support the wall cuts, adds
-    # a few per cent
-    assert abs(out[0.0] - 1) < 0.04
-    assert abs(out[1.0] - 1) < 0.06
+    # the layers' shares sum to one (the test above), each particle sits on the profile,
+    # and the Shepard mean at M of the log law is the law at the neighbours' geometric-mean
+    # height: both give the profile's stress to the kernel sums' last bits (1.0001 here;
+    # 0.979 and 0.963 with the continuum's 1/2 and the law read at M's own height)
+    assert abs(out[0.0] - 1) < 1e-3
+    assert abs(out[1.0] - 1) < 1e-3
 
 
 def test_sampled_velocity_along_the_slab_axis_falls_back_to_the_own_velocity():
