@@ -21,7 +21,7 @@ How it enters the force pass (forces.py), for a fluid particle a with wall neigh
   fluid layers next to a flat wall of |grad psi| dx on the case's lattice (`psi_depth`;
   the continuum's integral of |d psi / dn| is 1/2, the lattice's 0.4894 with the Wendland
   kernel at h = 1.3 dx), so that the force per unit wall area sums to rho u_tau^2
-  (tests/unit/test_wall_function.py: to 1e-4 over the log-law profile);
+  (tests/unit/test_wall_function.py: 1.0000 of it over the log-law profile);
 - the fluid-wall viscous term is dropped (WALL_LAW_TANGENTIAL), or only its component along
   the wall normal is kept (WALL_LAW_NORMAL_VISCOSITY: the viscous resistance to motion
   towards and away from the wall stays, the tangential stress is the log law's), and walls

@@ -140,7 +140,7 @@ def test_sampled_velocity_gives_the_log_law_stress():
         assert abs(force[1]) < 1e-9 * abs(force[0]) and abs(force[2]) < 1e-9 * abs(force[0])
     # the layers' shares sum to one (the test above), each particle sits on the profile,
     # and the Shepard mean at M of the log law is the law at the neighbours' geometric-mean
-    # height: both give the profile's stress to the kernel sums' last bits (1.0001 here;
+    # height: both give the profile's stress to the kernel sums' last bits (1.0000 here;
     # 0.979 and 0.963 with the continuum's 1/2 and the law read at M's own height)
     assert abs(out[0.0] - 1) < 1e-3
     assert abs(out[1.0] - 1) < 1e-3
