@@ -16,9 +16,14 @@ divergence free, zero at the bed and the surface, k = 2 pairs across the span.
 Bed (`wall_law`): generalised walls with the log-law stress rho u_tau^2 applied to the fluid
 next to them (wall_function.py), u_tau from each particle's own velocity (log_law) or from
 the velocity sampled h further up, at the seed's point M (sampled, the default); or
-no-slip viscous walls (no_slip). The default is the better of the two wall functions in
-docs/validation/channel.md: from the log-law start its bed stress stays within 14 % of
-rho g H sin(theta) against 35 % for the particle's own velocity (H / dx = 12).
+no-slip viscous walls (no_slip). The stress's force is rho0 u_tau^2 times the bed's area on
+any arrangement of the water: each particle of the bed's first row carries its cell's area,
+shared out over its fluid neighbours (physics/walls.py; the bed is submerged, so every wall
+with fluid neighbours is wet, Physics.wall_wet_layer 0). At H / dx = 12 (2H x 1H, 4-12 s)
+the bed stress is 0.984 of rho g H sin(theta) with the sampled velocity and 1.012 with the
+particle's own (docs/validation/channel.md, "The wall function's area"); the sampled one
+stays the default (the seed's estimate; the earlier comparison, before the area's share,
+had it within 14 % against 35 %).
 Pressure (`still_pressure`, on by default): the momentum equation's pressure term sees
 p - rho0 g cos(theta) (H - z), the still water's pressure taken out, and its gradient acts
 exactly (momentum.py). Without it the symmetric SPH pressure term on the sliding particle
@@ -72,7 +77,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import ConfigError, param
-from parsph.geometry import combine, lattice, still_water_density, volumes, wall_layers
+from parsph.geometry import areas, combine, lattice, still_water_density, volumes, wall_layers
 from parsph.physics.model import Physics
 from parsph.physics.wall_function import C_LOG, KAPPA, Y_PLUS_SUBLAYER
 from parsph.probes import PointProbe
@@ -210,7 +215,8 @@ class Channel(Case):
         v[wet, 0] = log_law(x[wet, 2], u_tau, viscosity(p))
         if p.perturbation > 0.0:
             v[wet, 1:] += self.rolls(x[wet])
-        return Initial(id=ids, x=x, v=v, rho=rho, mass=RHO0 * volumes(3, fluid, bed), kind=kind)
+        return Initial(id=ids, x=x, v=v, rho=rho, mass=RHO0 * volumes(3, fluid, bed), kind=kind,
+                       area=areas(fluid, bed))
 
     def rolls(self, x):
         """(v, w) of the start-up rolls at positions x (see the module docstring)."""

@@ -24,7 +24,11 @@ and the box are lattices stretched to fit their boxes exactly (spacing within dx
 dx, n the count along an axis), the tank walls start half a spacing outside its faces.
 Defaults settled on runs at dx = 0.04 to 2 s (docs/validation/dam_break.md): the wall
 pressure floored at 0 (walls never pull), the experiment's 1 m walls with an outflow, the
-strain rate from the previous force pass (one neighbour sweep per step), CFL 0.2.
+strain rate from the previous force pass (one neighbour sweep per step), CFL 0.2; the wall
+function's stress on the wetted area that each wall particle carries (the first row under
+the tank's faces and the box's five wetted ones), a wall under less than half a layer of
+water giving its area in proportion (`wall_wet_layer` 0.5: the dry floor ahead of the front
+does not pull on it; docs/validation/dam_break.md, "The wall function's area").
 Cost: dx = 0.04 m (default): 10,850 fluid + 15,932 wall particles, about 8,400 steps to
 t = 2 s, 10 minutes on 2 cores; dx = 0.0275 (0.55/20): 32,400 fluid + 32,828 wall
 particles, about 12,400 steps; dx = 0.55/30 (the seed's): 110,550 fluid + 74,722 wall
@@ -38,7 +42,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, hydrostatic_density, lattice, volumes, wall_layers
+from parsph.geometry import areas, combine, hydrostatic_density, lattice, volumes, wall_layers
 from parsph.particles import WALL
 from parsph.physics.model import Physics
 from parsph.probes import AreaProbe, HeightGauge, PointProbe
@@ -68,6 +72,10 @@ class Params:
     wall_law: bool = param(True, help="log-law wall function for the wall shear (else no-slip)")
     wall_normal_viscosity: bool = param(True, help="with wall_law: keep the wall-normal part of"
                                                     " the fluid-wall viscous force")
+    wall_wet_layer: float = param(0.5, lo=0.0, hi=1.0,
+                                  help="with wall_law: a wall is wet (all its area sheds the"
+                                       " stress) under this fraction of a layer of water, in"
+                                       " part below it (the dry floor ahead of a front)")
     wall_pressure_floor: bool = param(True, help="adami: floor the wall pressure at 0 (walls"
                                                  " never pull the fluid)")
     cfl: float = param(0.2, lo=0.0, hi=1.0, lo_open=True, help="time-step safety factor")
@@ -102,6 +110,7 @@ class DamBreak(Case):
         return Physics(dim=3, dx=p.dx, h_over_dx=1.3, c0=p.c0, nu=1e-6, gz=-G, wall=p.wall,
                        les=p.les, cs=p.cs, delta=p.delta, ddt="fourtakas",
                        wall_law=p.wall_law, wall_normal_viscosity=p.wall_normal_viscosity,
+                       wall_wet_layer=p.wall_wet_layer,
                        wall_pressure_floor=p.wall_pressure_floor, cfl=p.cfl,
                        strain_rate=p.strain_rate, strain_every=p.strain_every)
 
@@ -126,12 +135,15 @@ class DamBreak(Case):
         fluid = lattice((COLUMN_X0, 0.0, 0.0), (TANK[0], TANK[1], COLUMN_HEIGHT), p.dx, 3, region)
         tank = wall_layers((0.0, 0.0, 0.0), (TANK[0], TANK[1], p.wall_height), p.dx, self.layers(), 3,
                            [(True, True), (True, True), (True, False)], region)
-        box = lattice(BOX_LO, BOX_HI, p.dx, 3, region, kind=WALL)
+        # the box stands on the floor: its faces but the bottom are wetted
+        box = lattice(BOX_LO, BOX_HI, p.dx, 3, region, kind=WALL,
+                      wetted=[(True, True), (True, True), (False, True)])
         x, ids, kind = combine(fluid, tank, box)
         depth = np.where(x[:, 0] >= COLUMN_X0, np.maximum(COLUMN_HEIGHT - x[:, 2], 0.0), 0.0)
         rho = hydrostatic_density(depth, 1000.0, p.c0, 7.0, G)
         mass = 1000.0 * volumes(3, fluid, tank, box)
-        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind,
+                       area=areas(fluid, tank, box))
 
     def probes(self):
         step = 0.25 * self.p.dx

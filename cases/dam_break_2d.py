@@ -22,7 +22,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, hydrostatic_density, lattice, volumes, wall_layers
+from parsph.geometry import areas, combine, hydrostatic_density, lattice, volumes, wall_layers
 from parsph.physics.model import Physics
 from parsph.probes import Clock, Front
 
@@ -43,6 +43,10 @@ class Params:
     wall_law: bool = param(True, help="log-law wall function for the wall shear (else no-slip)")
     wall_normal_viscosity: bool = param(True, help="with wall_law: keep the wall-normal part of"
                                                    " the fluid-wall viscous force")
+    wall_wet_layer: float = param(0.5, lo=0.0, hi=1.0,
+                                  help="with wall_law: a wall is wet (all its area sheds the"
+                                       " stress) under this fraction of a layer of water, in"
+                                       " part below it (the dry floor ahead of a front)")
     wall_pressure_floor: bool = param(True, help="adami: floor the wall pressure at 0 (walls"
                                                  " never pull)")
     delta: float = param(0.1, lo=0.0, hi=1.0, help="density diffusion coefficient")
@@ -65,6 +69,7 @@ class DamBreak2D(Case):
         return Physics(dim=2, dx=p.dx, h_over_dx=1.3, c0=p.c0, nu=1e-6, gy=-G, wall=p.wall,
                        delta=p.delta, ddt="fourtakas", les=p.les, cs=p.cs, wall_law=p.wall_law,
                        wall_normal_viscosity=p.wall_normal_viscosity,
+                       wall_wet_layer=p.wall_wet_layer,
                        wall_pressure_floor=p.wall_pressure_floor)
 
     def layers(self):
@@ -85,7 +90,8 @@ class DamBreak2D(Case):
         depth = np.where(x[:, 0] < p.a, np.maximum(p.height - x[:, 1], 0.0), 0.0)
         rho = hydrostatic_density(depth, 1000.0, p.c0, 7.0, G)
         mass = 1000.0 * volumes(2, fluid, walls)
-        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind,
+                       area=areas(fluid, walls))
 
     def probes(self):
         p = self.p

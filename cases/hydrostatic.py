@@ -16,7 +16,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, hydrostatic_density, lattice, volumes, wall_layers
+from parsph.geometry import areas, combine, hydrostatic_density, lattice, volumes, wall_layers
 from parsph.physics.model import Physics
 from parsph.probes import HeightGauge, PointProbe
 
@@ -83,7 +83,8 @@ class Hydrostatic(Case):
         x, ids, kind = combine(fluid, walls)
         rho = hydrostatic_density(np.maximum(p.depth - x[:, up], 0.0), 1000.0, p.c0, 7.0, p.g)
         mass = 1000.0 * volumes(p.dim, fluid, walls)
-        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind)
+        return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho, mass=mass, kind=kind,
+                       area=areas(fluid, walls))
 
     def probes(self):
         p = self.p

@@ -17,7 +17,7 @@ import numpy as np
 
 from parsph.case import Case, Domain, Initial
 from parsph.config import param
-from parsph.geometry import combine, lattice, volumes, wall_layers
+from parsph.geometry import areas, combine, lattice, volumes, wall_layers
 from parsph.physics.model import Physics
 
 
@@ -73,4 +73,5 @@ class Poiseuille(Case):
         x, ids, kind = combine(fluid, walls)
         rho = np.full(len(x), 1000.0)
         return Initial(id=ids, x=x, v=np.zeros_like(x), rho=rho,
-                       mass=rho * volumes(p.dim, fluid, walls), kind=kind)
+                       mass=rho * volumes(p.dim, fluid, walls), kind=kind,
+                       area=areas(fluid, walls))

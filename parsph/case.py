@@ -37,7 +37,9 @@ class Domain:
 @dataclass
 class Initial:
     """Initial particles of a region: global ids (unique, the same whatever the region),
-    positions (n, 3), velocities (n, 3), densities, masses and kinds (FLUID / WALL)."""
+    positions (n, 3), velocities (n, 3), densities, masses, kinds (FLUID / WALL) and the
+    wetted wall area of each wall particle (m^2, m in 2-D; parsph.geometry.areas; None: no
+    wall has any, and the wall function then has no stress to give)."""
 
     id: np.ndarray
     x: np.ndarray
@@ -45,10 +47,13 @@ class Initial:
     rho: np.ndarray
     mass: np.ndarray
     kind: np.ndarray
+    area: np.ndarray = None
 
     def __post_init__(self):
         n = len(self.x)
-        for name in ("id", "v", "rho", "mass", "kind"):
+        if self.area is None:
+            self.area = np.zeros(n)
+        for name in ("id", "v", "rho", "mass", "kind", "area"):
             if len(getattr(self, name)) != n:
                 raise ValueError(f"initial {name} has {len(getattr(self, name))} rows, x has {n}")
 

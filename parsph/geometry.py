@@ -5,6 +5,13 @@ point in the generator's full lattice. With a `region` (the slab a rank is about
 given by the set-up code, never by the case) only the points inside it are made, so that a
 rank's memory at start-up is N/P, and their indices are the same as in the full set.
 `combine` turns several blocks into one set with globally unique ids.
+
+Wall blocks also give each particle the area (m^2, a length in 2-D) of the wetted wall face
+that it stands for (`Points.area`, `areas`): a lattice cell's face for a particle in the
+row next to a face the fluid sees, the sum of its faces on an edge or a corner of a solid,
+0 deeper in the wall and in a tank's concave corners. The wall function shares each wall
+particle's area out over its fluid neighbours (parsph/physics/walls.py), so that the stress
+rho u_tau^2 acts on the wetted area exactly, whatever the fluid's arrangement.
 """
 
 from dataclasses import dataclass
@@ -17,13 +24,15 @@ from .particles import FLUID, WALL
 @dataclass
 class Points:
     """Positions x (n, 3), index within the block's full lattice, size of that index space,
-    particle kind, and the lattice spacing per axis (m; 0 beyond the block's dimensions)."""
+    particle kind, the lattice spacing per axis (m; 0 beyond the block's dimensions) and the
+    wetted wall area of every point (m^2, m in 2-D; None: none, as for fluid)."""
 
     x: np.ndarray
     index: np.ndarray
     size: int
     kind: int = FLUID
     spacing: tuple = (0.0, 0.0, 0.0)
+    area: np.ndarray = None
 
     def volume(self, dim):
         """Volume (m^3, or area in 2-D) of one lattice cell: the particle's share."""
@@ -68,18 +77,54 @@ def fitted(length, dx):
     return n, length / n
 
 
-def lattice(lo, hi, dx, dim, region=None, kind=FLUID):
+def lattice(lo, hi, dx, dim, region=None, kind=FLUID, wetted=None):
     """Cell-centred lattice filling the box [lo, hi] (m) exactly: along each axis the
     spacing is dx stretched to fit (`fitted`), so the outer particles sit half a spacing
     inside every face and the cells' volume sums to the box's (Points.volume gives a
-    particle's share). In 2-D z = 0."""
+    particle's share). In 2-D z = 0. For a solid block (kind WALL), `wetted` is a per-axis
+    pair (low face, high face) of the faces the fluid sees (default: all): the particles
+    of the outer row under a wetted face carry its cells' area (Points.area)."""
     axes = []
     spacing = [0.0, 0.0, 0.0]
     for ax in range(dim):
         n, step = fitted(hi[ax] - lo[ax], dx)
         axes.append(lo[ax] + step * (np.arange(n) + 0.5))
         spacing[ax] = step
-    return _product(axes, dim, region, kind, spacing)
+    pts = _product(axes, dim, region, kind, spacing)
+    if kind == WALL:
+        wetted = wetted or [(True, True)] * dim
+        face = [np.zeros(len(a), dtype=np.int8) for a in axes]
+        for ax in range(dim):
+            face[ax][0] -= wetted[ax][0]
+            face[ax][-1] += 2 * wetted[ax][1]
+        pts.area = _face_areas(pts.index, axes, face, spacing, dim)
+    return pts
+
+
+def _coords(index, axes, dim):
+    """Per-axis row numbers of the points with these indices in _product's lattice."""
+    coords = []
+    rest = np.asarray(index, dtype=np.int64)
+    for ax in range(3):
+        n = len(axes[ax]) if ax < dim else 1
+        coords.append(rest % n)
+        rest = rest // n
+    return coords
+
+
+def _face_areas(index, axes, face, steps, dim):
+    """Wetted area (m^2; m in 2-D) of the points with these lattice indices on the product
+    of the per-axis coordinates `axes`: face[ax][i] is -1 where row i along ax lies under a
+    wetted low face, 2 under a wetted high face, 1 under both (a block one row thick), 0
+    elsewhere; a point under a face carries its cell's area in that face, the product of the
+    steps along the other axes, and an edge or a corner point the sum over its faces."""
+    coords = _coords(index, axes, dim)
+    area = np.zeros(len(coords[0]))
+    for ax in range(dim):
+        cell = float(np.prod([steps[b] for b in range(dim) if b != ax]))
+        tag = face[ax][coords[ax]]
+        area += cell * ((tag == -1) + (tag == 2) + 2 * (tag == 1))
+    return area
 
 
 def inside(points, lo, hi, dim):
@@ -96,22 +141,51 @@ def wall_layers(inner_lo, inner_hi, dx, layers, dim, closed=None, region=None):
     whose spacing is dx stretched to fit the box exactly, so that fluid and wall particles
     are about dx apart across every wall. `closed` is a per-axis pair (low side, high side);
     an open side (the top of a tank, a periodic axis) gets no wall. Their volume is taken as
-    dx^dim (Points.spacing is the nominal dx)."""
+    dx^dim (Points.spacing is the nominal dx); the first layer under each closed face
+    carries the area of the face's cells (Points.area; the layers' corners none)."""
     closed = closed or [(True, True)] * dim
     axes = []
+    steps = []
+    # along each axis: where the face's own rows are (0), and the first wall layer under a
+    # closed low (-1) or high (2) face, so that a point under a face and beside its rows
+    # carries that face's area
+    face = []
     for ax in range(dim):
         lo, hi = float(inner_lo[ax]), float(inner_hi[ax])
         n, step = fitted(hi - lo, dx)
         parts = [lo + step * (np.arange(n) + 0.5)]
+        tags = [np.zeros(n, dtype=np.int8)]
         if closed[ax][0]:
             parts.insert(0, lo - dx * (np.arange(layers)[::-1] + 0.5))
+            tags.insert(0, np.array([5] * (layers - 1) + [-1], dtype=np.int8))
         if closed[ax][1]:
             parts.append(hi + dx * (np.arange(layers) + 0.5))
+            tags.append(np.array([2] + [5] * (layers - 1), dtype=np.int8))
         axes.append(np.concatenate(parts))
+        face.append(np.concatenate(tags))
+        steps.append(step)
     pts = _product(axes, dim, region, WALL)
     keep = ~inside(pts.x, inner_lo, inner_hi, dim)
     nominal = tuple(float(dx) if ax < dim else 0.0 for ax in range(3))
-    return Points(pts.x[keep], pts.index[keep], pts.size, WALL, nominal)
+    area = _layer_areas(pts.index[keep], axes, face, steps, dim)
+    return Points(pts.x[keep], pts.index[keep], pts.size, WALL, nominal, area)
+
+
+def _layer_areas(index, axes, face, steps, dim):
+    """Wetted area (m^2; m in 2-D) of wall_layers' points: a point in the first layer under
+    a closed face (face tag -1 or 2 along the face's axis) whose coordinates along the
+    other axes lie among the face's own rows (tag 0) carries the area of its cell in the
+    face, the product of the face's steps along the other axes."""
+    coords = _coords(index, axes, dim)
+    tags = [face[ax][coords[ax]] for ax in range(dim)]
+    area = np.zeros(len(coords[0]))
+    for ax in range(dim):
+        on_face = (tags[ax] == -1) | (tags[ax] == 2)
+        for b in range(dim):
+            if b != ax:
+                on_face &= tags[b] == 0
+        area += on_face * float(np.prod([steps[b] for b in range(dim) if b != ax]))
+    return area
 
 
 def combine(*blocks):
@@ -124,6 +198,12 @@ def combine(*blocks):
         kinds.append(np.full(len(b.x), b.kind, dtype=np.uint8))
         offset += b.size
     return np.concatenate(xs), np.concatenate(ids), np.concatenate(kinds)
+
+
+def areas(*blocks):
+    """Every point's wetted wall area (m^2, m in 2-D; Points.area, 0 where a block has
+    none), in the order of combine(*blocks)."""
+    return np.concatenate([np.zeros(len(b.x)) if b.area is None else b.area for b in blocks])
 
 
 def volumes(dim, *blocks):

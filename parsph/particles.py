@@ -9,7 +9,9 @@ mass (kg), a (m/s^2, acceleration of the last force evaluation), drho (kg/m^3/s)
 (m/s, particle-shifting velocity of the last evaluation, applied at the next drift), surface
 (1 where the last evaluation found the fluid particle at a free surface, for the shifting),
 p (Pa), nu_t (m^2/s, eddy viscosity), vw (m/s, extrapolated wall velocity of the generalised
-wall boundary).
+wall boundary), area (m^2, m in 2-D: the wetted wall area a wall particle stands for,
+parsph.geometry), share (1/m: rho0 area / sum_f m_f W_wf, how the wall function shares a
+wall particle's area out over its fluid neighbours, from the wall pass).
 """
 
 import numpy as np
@@ -56,15 +58,17 @@ COLUMNS = {
     "p": (np.float64, 1),
     "nu_t": (np.float64, 1),
     "vw": (np.float64, 3),
+    "area": (np.float64, 1),
+    "share": (np.float64, 1),
 }
 # What a particle carries when it changes owner, and what a checkpoint stores (nu_t: the
 # eddy viscosity of the next force pass when it lags a step, Physics.strain_rate).
-STATE = ("id", "kind", "x", "v", "rho", "mass", "a", "drho", "shift", "surface", "nu_t")
+STATE = ("id", "kind", "x", "v", "rho", "mass", "a", "drho", "shift", "surface", "nu_t", "area")
 # What a neighbour needs before the first pass of a force evaluation.
 HALO = ("id", "kind", "x", "v", "rho", "mass", "nu_t")
 # What a neighbour needs after the strain-rate and wall pass, before the force pass (surface
 # only with particle shifting).
-HALO_LATE = ("nu_t", "p", "rho", "vw", "surface")
+HALO_LATE = ("nu_t", "p", "rho", "vw", "share", "surface")
 
 
 class Particles:

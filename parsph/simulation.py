@@ -39,8 +39,7 @@ from .physics.forces import force_evaluation
 from .physics.records import Carried, Model, Rates, cells_of, rows_of
 from .physics.turbulence import eddy_viscosity_pass
 from .physics.wall_function import mode as wall_mode
-from .physics.wall_function import psi_depth
-from .physics.walls import generalised_wall_pass
+from .physics.walls import one_layer_sum, wall_pass
 
 log = logging.getLogger(__name__)
 
@@ -87,8 +86,10 @@ class Simulation:
                    float(self.grid.size[self.slab_axis]))
         self.kern = KERNELS[phys.kernel]
         self.sig = sigma(self.kern, phys.dim, phys.h)
-        # the wall function's share of its stress per near-wall layer, on the case's lattice
-        self.psi_depth = psi_depth(self.kern, phys.h / phys.dx, phys.dim)
+        # the wall function: a wall counts as wet under wall_wet_layer of one layer of water
+        # (physics/walls.py)
+        self.wet_sum = phys.wall_wet_layer * phys.rho0 * one_layer_sum(self.kern, phys.h / phys.dx,
+                                                                       phys.dim)
         self.b = phys.rho0 * phys.c0 ** 2 / phys.gamma
         self.adami = phys.wall == "adami"
         # the strain rate of the Smagorinsky model is taken in the previous step's force pass
@@ -205,9 +206,10 @@ class Simulation:
         mine = self.slabs.owner(self.grid.coord(init.x, self.slab_axis)) == self.comm.rank
         owned = Particles(int(mine.sum()), id=init.id[mine], kind=init.kind[mine],
                           x=init.x[mine], v=init.v[mine], rho=init.rho[mine],
-                          mass=init.mass[mine])
+                          mass=init.mass[mine], area=init.area[mine])
         del init, mine
         owned, _ = self._check_positions(owned)
+        self._check_wall_area(owned)
         self.n_global = int(self.comm.sum_int([len(owned)])[0])
         generated = len(owned)
         owned = self.rebalance(owned)  # moves nothing unless the outflow removed particles
@@ -237,11 +239,23 @@ class Simulation:
         self.run_id = attrs.get("run_id") or None
         self.n_global = int(attrs["particles"])
         self._check_restart_particles(attrs)
+        self._check_wall_area(owned)
         self._log_changed_physics(attrs)
         self.restored_attrs = attrs  # the rest (statistics) is the runner's
         self.nu_t_known = True
         owned = self.rebalance(owned)
         self._assemble(owned)
+
+    def _check_wall_area(self, owned):
+        """Refuse (ConfigError on every rank) a wall function without wetted wall area: the
+        case's walls must carry it (Initial.area, parsph.geometry.areas), else the log law
+        would have no stress to give."""
+        if not self.phys.wall_law:
+            return
+        if float(self.comm.sum([float(np.sum(owned.area))])[0]) <= 0.0:
+            raise ConfigError("parameter 'wall_law' = True needs the case's walls to carry "
+                              "their wetted area (Initial.area, from parsph.geometry.areas); "
+                              "this case's carry none: allowed with it: wall_law = False")
 
     def _log_changed_physics(self, attrs):
         """Warn when this run's resolved physics differs from the checkpoint's (a --set, or a
@@ -302,11 +316,12 @@ class Simulation:
         rows, cells = rows_of(ps), cells_of(cl, self.grid)
         model = self.model()
         fluid_before = fluid_prefix(ps.kind)
-        if self.adami:
-            generalised_wall_pass(rows, cells, model, fluid_before)
+        if self.adami or ph.wall_law:
+            wall_pass(rows, cells, model, fluid_before)
         self.timers["walls"] += time.perf_counter() - t0
-        if self.adami:
-            self._late_update(("p", "rho", "vw"))
+        late = (("p", "rho", "vw") if self.adami else ()) + (("share",) if ph.wall_law else ())
+        if late:
+            self._late_update(late)
         lagged = self.lagged
         if ph.les and not (lagged and self.nu_t_known):
             # the first evaluation of a lagged run makes its own nu_T (there is no previous
@@ -348,7 +363,7 @@ class Simulation:
                      wall_law=wall_mode(ph.wall_law, ph.wall_normal_viscosity), dx=ph.dx,
                      p_floor=ph.p_background if ph.wall_pressure_floor else -math.inf,
                      wall_sample=ph.wall_sample * ph.h, slab_axis=self.slabs.axis,
-                     psi_depth=self.psi_depth,
+                     wet_sum=self.wet_sum,
                      shift_a=ph.shifting, shift_u=self.umax, renorm=ph.renormalise,
                      cs=ph.cs, strain_in_pass=False, mixing_depth=ph.mixing_depth,
                      still_depth=ph.still_depth)

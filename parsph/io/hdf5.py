@@ -24,10 +24,13 @@ from .errors import OutputError, os_reason, reason
 # dataset name -> particle column
 SNAPSHOT = {"id": "id", "kind": "kind", "position": "x", "velocity": "v", "density": "rho",
             "pressure": "p", "mass": "mass", "nu_t": "nu_t"}
-STATE = {"acceleration": "a", "drho_dt": "drho", "shift": "shift", "free_surface": "surface"}
+STATE = {"acceleration": "a", "drho_dt": "drho", "shift": "shift", "free_surface": "surface",
+         "wall_area": "area"}
 # state datasets that checkpoints of earlier versions lack, read as zeros (a run with particle
 # shifting continued from one has no free-surface flags for its first evaluation)
 OPTIONAL = {"free_surface"}
+# state datasets without which an earlier version's checkpoint cannot be continued, and why
+REQUIRED_SINCE = {"wall_area": "the walls' wetted areas of the wall function (December 2026)"}
 
 
 def require_mpi():
@@ -170,6 +173,10 @@ def check_checkpoint(path):
             if int(f.attrs.get("complete", 0)) != 1 or "state" not in f:
                 raise CheckpointError(f"{path} is not a complete checkpoint")
             n = int(f.attrs["particles"])
+            for name, what in REQUIRED_SINCE.items():
+                if name not in f["state"]:
+                    raise CheckpointError(f"{path} was written by a version of parsph before "
+                                          f"{what}; continue it with the code that wrote it")
             for group, mapping in (("particles", SNAPSHOT), ("state", STATE)):
                 for name in mapping:
                     if name in OPTIONAL and name not in f[group]:

@@ -75,10 +75,10 @@ def pair_sums(model, cells, kind, fluid_before, bands=1):
     window = band_reach(cells.cell, cells.ranges, fluid_before, bounds, starts)
     # a power of two, so that a row's slot is its index's low bits (no division per pair)
     window = 1 << (window - 1).bit_length()
-    ring = np.zeros((bands * window, 29))
+    ring = np.zeros((bands * window, 30))
     ring[:, 25] = 1e30  # the nearest wall distance so far
     return Sums(fluid_before, bounds, starts, window,
                 ring[:, :15] if model.strain_in_pass else ring[:0, :15],
                 ring[:, 15:22] if model.shift_a > 0.0 else ring[:0, 15:22],
-                ring[:, 22:29] if model.wall_law else ring[:0, 22:29],
+                ring[:, 22:30] if model.wall_law else ring[:0, 22:30],
                 np.zeros((nf if model.renorm else 0, 6)))

@@ -57,6 +57,7 @@ import numba as nb
 
 from . import PAIR_MATH
 from ..kernels import dw
+from ..kernels import w as w_kernel  # w names the wall row in the pair loop
 from ..neighbours import separation
 from ..particles import FLUID, fluid_prefix
 from .continuity import (DDT_FOURTAKAS, DDT_NONE, density_differences, diffusion_factor,
@@ -235,7 +236,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
         shift_u = model.shift_u
         shifting = SHIFTING
         wall_sample = model.wall_sample
-        psi_depth = model.psi_depth
+        share = rows.share
         dx = model.dx
         mixing_depth = model.mixing_depth
         lc2 = (model.cs * h) * (model.cs * h)
@@ -346,12 +347,15 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                         uz = v[f, 2] - ubz
                         udotr = ux * sx + uy * sy + uz * sz
                         if wall_law:
-                            # grad psi, the solid fraction's gradient; the log law sets the wall
-                            # stress after the sweep
+                            # grad psi, the solid fraction's gradient (the wall normal), and the
+                            # wetted area shared out to the fluid row; the log law sets the
+                            # wall stress after the sweep
                             wsum[si, 0] += vol_w * dw_r * sx
                             wsum[si, 1] += vol_w * dw_r * sy
                             wsum[si, 2] += vol_w * dw_r * sz
                             wsum[si, 3] = min(wsum[si, 3], r)
+                            if share[w] > 0.0:
+                                wsum[si, 7] += share[w] * w_kernel(r, h, kern, sig)
                             if wall_law == WALL_LAW_NORMAL_VISCOSITY:
                                 # the wall's viscous force, of which only its wall-normal part is
                                 # kept (after the sweep, once the normal is known)
@@ -464,12 +468,10 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                                 rows, cells, dim, a, axis, side, wall_sample,
                                 wall_distance(wsum[sa, 3], 0.5 * dx), h, kern, sig)
                     if sampled:
-                        fx, fy, fz = sampled_shear(us0, us1, us2, axis,
-                                                   math.sqrt(gp0 * gp0 + gp1 * gp1 + gp2 * gp2),
-                                                   psi_depth, y_m, nu0)
+                        fx, fy, fz = sampled_shear(us0, us1, us2, axis, wsum[sa, 7], y_m, nu0)
                     else:
                         fx, fy, fz = wall_shear(v[a, 0], v[a, 1], v[a, 2], gp0, gp1, gp2,
-                                                psi_depth, wsum[sa, 3], 0.5 * dx, nu0)
+                                                wsum[sa, 7], wsum[sa, 3], 0.5 * dx, nu0)
                     nx, ny, nz = normal_part(wsum[sa, 4], wsum[sa, 5], wsum[sa, 6], gp0, gp1, gp2)
                     acc[a, 0] += fx + nx
                     acc[a, 1] += fy + ny
@@ -501,7 +503,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                 for q in range(7):
                     grad[sa, q] = 0.0
             if wall_law:
-                for q in range(7):
+                for q in range(8):
                     wsum[sa, q] = 0.0
                 wsum[sa, 3] = 1e30
         for a in range(lo, hi):

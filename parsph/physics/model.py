@@ -59,6 +59,11 @@ class Physics:
                                help="with wall_law: sample the velocity this far beyond each"
                                     " fluid particle next to a wall (the seed's point M;"
                                     " 0: the particle's own velocity)")
+    wall_wet_layer: float = param(0.0, "-", lo=0.0, hi=1.0,
+                                  help="with wall_law: a wall particle counts as wet (all its"
+                                       " area sheds the stress) under this fraction of one"
+                                       " layer of water, in part below it (walls.py; 0: every"
+                                       " wall with fluid neighbours, for a submerged bed)")
     wall_pressure_floor: bool = param(False, help="generalised walls: floor the extrapolated wall"
                                                   " pressure at p_background (no wall tension)")
     cfl: float = param(0.2, "-", lo=0.0, hi=1.0, lo_open=True, help="time-step safety factor")

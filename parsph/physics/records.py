@@ -21,7 +21,8 @@ cost. Records are made by the scheduler (parsph.simulation) once per evaluation:
   row with index i in row t * window + i % window) of the 15 strain-rate sums
   (turbulence.strain_add), the shifting gradient, sum of r . grad W and the sum of V grad W
   over the neighbours at a free surface (shifting.py), the wall
-  function's grad psi, nearest wall distance and wall viscous force; and the
+  function's grad psi, nearest wall distance, wall viscous force and share of the wetted
+  area (walls.py); and the
   renormalisation matrix (6 components) of every fluid row. An option that is off has no
   rows.
 - Rates: the arrays the force pass writes: du/dt (m/s^2), drho/dt (kg/m^3/s), the shifting
@@ -36,7 +37,7 @@ parallel=True, Numba 0.68 lost the writes to an array bound by a multi-target as
 
 from collections import namedtuple
 
-Rows = namedtuple("Rows", "x v vw rho p mass nu_t kind owned surface")
+Rows = namedtuple("Rows", "x v vw rho p mass nu_t kind owned surface area share")
 Cells = namedtuple("Cells", "cell ranges lo dims origin size")
 Model = namedtuple("Model", [
     "dim", "h", "kern", "sig",  # geometry of the kernel
@@ -47,7 +48,7 @@ Model = namedtuple("Model", [
     "adami", "wall_law", "dx",  # walls: generalised boundary, wall-function mode, spacing
     "p_floor",  # generalised walls: lowest wall pressure (Pa; -inf: no floor)
     "wall_sample", "slab_axis",  # wall function: height of M over the particle (m; 0: none)
-    "psi_depth",  # wall function: the lattice's sum of |grad psi| dx next to a wall (wall_function)
+    "wet_sum",  # wall function: a wall's sum of m_f W_wf under one layer of water (kg/m^3; walls)
     "shift_a", "shift_u", "renorm",  # particle shifting, Bonet-Lok corrected continuity
     "cs", "strain_in_pass",  # Smagorinsky constant; strain rate from this force pass
     "mixing_depth",  # LES: depth of the bed mixing length (m; 0: the length is Cs h)
@@ -60,7 +61,8 @@ Sums = namedtuple("Sums", "fluid_before bounds starts window strain grad wall co
 
 def rows_of(ps):
     """The Rows record of a Particles set (views, no copies)."""
-    return Rows(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, ps.surface)
+    return Rows(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, ps.surface,
+                ps.area, ps.share)
 
 
 def cells_of(cl, grid):

@@ -17,11 +17,15 @@ How it enters the force pass (forces.py), for a fluid particle a with wall neigh
 - psi_a = sum_w V_w W_aw is the solid fraction; its gradient points into the wall, so the
   wall normal is n = -grad psi / |grad psi|; u_t = u_a - (u_a . n) n, U = |u_t|;
 - y = r_min - dx/2: the wall surface is half a spacing in front of the first wall layer;
-- du_a/dt gets -(u_tau^2 |grad psi_a| / D) u_t / U, D = model.psi_depth the sum over the
-  fluid layers next to a flat wall of |grad psi| dx on the case's lattice (`psi_depth`;
-  the continuum's integral of |d psi / dn| is 1/2, the lattice's 0.4894 with the Wendland
-  kernel at h = 1.3 dx), so that the force per unit wall area sums to rho u_tau^2
-  (tests/unit/test_wall_function.py: 1.0000 of it over the log-law profile);
+- du_a/dt gets -(u_tau^2 s_a) u_t / U, s_a = sum_w share_w W_aw the wall area that the
+  particle's wall neighbours w give it over its volume m_a / rho0 (1/m; walls.py: share_w
+  = rho0 A_w / max(sum_f m_f W_wf, theta S_1), A_w the area of the wall face that w stands
+  for, theta S_1 the sum under which a wall counts as only partly wet), so that the force
+  of the stress summed over the fluid is rho0 u_tau^2 times the wetted area on any
+  arrangement of the fluid (tests/unit/test_wall_function.py; the
+  solid fraction's gradient weights it replaced assumed the lattice's layers and gave the
+  disordered water next to a bed 0.75-0.78 of the stress: docs/validation/channel.md,
+  "The wall function's area");
 - the fluid-wall viscous term is dropped (WALL_LAW_TANGENTIAL), or only its component along
   the wall normal is kept (WALL_LAW_NORMAL_VISCOSITY: the viscous resistance to motion
   towards and away from the wall stays, the tangential stress is the log law's), and walls
@@ -55,7 +59,7 @@ import math
 
 import numba as nb
 
-from ..kernels import dw, sigma, w
+from ..kernels import w
 from ..neighbours import point_cell
 from ..particles import FLUID
 
@@ -67,31 +71,6 @@ WALL_LAW_NORMAL_VISCOSITY = 2  # log-law stress, and the wall-normal part of the
 KAPPA = 0.41
 C_LOG = 5.2
 Y_PLUS_SUBLAYER = 11.06  # where u+ = y+ meets the log law for kappa = 0.41, C = 5.2
-
-
-def psi_depth(kern, h_over_dx, dim):
-    """Sum over the fluid layers next to a flat wall of |grad psi| dx, psi_a = sum_w V_w W_aw
-    the solid fraction, on the cubic lattice of spacing dx that the cases are built on (fluid
-    and wall layers at (k + 1/2) dx either side of the face, the wall as deep as the kernel's
-    support): the share of the wall stress that a fluid particle takes is its |grad psi| dx
-    over this sum. Dimensionless; 1/2 in the continuum."""
-    h = h_over_dx
-    reach = int(math.ceil(2.0 * h)) + 1
-    sig = sigma(kern, dim, h)
-    lateral = range(-reach, reach + 1)
-    total = 0.0
-    for layer in range(reach):
-        zf = layer + 0.5
-        g = 0.0
-        for k in range(reach):
-            rz = zf + k + 0.5  # to the wall row at -(k + 1/2)
-            for i in lateral:
-                for j in (lateral if dim == 3 else (0,)):
-                    r = math.sqrt(i * i + j * j + rz * rz)
-                    if 0.0 < r < 2.0 * h:
-                        g += dw(r, h, kern, sig) / r * rz
-        total += abs(g)
-    return total
 
 
 @nb.njit(cache=True)
@@ -128,24 +107,23 @@ def wall_distance(r_min, half_dx):
 
 
 @nb.njit(cache=True, inline="always")
-def log_law_stress(tx, ty, tz, g, depth, y, nu):
+def log_law_stress(tx, ty, tz, share, y, nu):
     """Acceleration (m/s^2) of the log-law wall stress against the tangential velocity
-    (tx, ty, tz) found at the distance y (m) from the wall, on a fluid particle whose
-    |grad psi| is g (1/m): its share of the stress is g dx / depth, depth = psi_depth()
-    (module docstring)."""
+    (tx, ty, tz) found at the distance y (m) from the wall, on a fluid particle whose share
+    of the wetted area is `share` (1/m, s_a of the module docstring)."""
     speed = math.sqrt(tx * tx + ty * ty + tz * tz)
-    if speed == 0.0 or g == 0.0:
+    if speed == 0.0 or share == 0.0:
         return 0.0, 0.0, 0.0
     ut = friction_velocity(speed, y, nu)
-    f = -ut * ut * g / depth / speed
+    f = -ut * ut * share / speed
     return f * tx, f * ty, f * tz
 
 
 @nb.njit(cache=True, inline="always")
-def wall_shear(vx, vy, vz, gx, gy, gz, depth, r_min, half_dx, nu):
+def wall_shear(vx, vy, vz, gx, gy, gz, share, r_min, half_dx, nu):
     """Acceleration (m/s^2) of the log-law wall stress on a fluid particle of velocity v,
-    grad psi = (gx, gy, gz) from its wall neighbours, nearest wall particle at r_min; depth
-    as in log_law_stress."""
+    grad psi = (gx, gy, gz) from its wall neighbours (the wall normal's direction), nearest
+    wall particle at r_min; share as in log_law_stress."""
     g = math.sqrt(gx * gx + gy * gy + gz * gz)
     if g == 0.0:
         return 0.0, 0.0, 0.0
@@ -153,18 +131,17 @@ def wall_shear(vx, vy, vz, gx, gy, gz, depth, r_min, half_dx, nu):
     ny = -gy / g
     nz = -gz / g
     vn = vx * nx + vy * ny + vz * nz
-    return log_law_stress(vx - vn * nx, vy - vn * ny, vz - vn * nz, g, depth,
+    return log_law_stress(vx - vn * nx, vy - vn * ny, vz - vn * nz, share,
                           wall_distance(r_min, half_dx), nu)
 
 
 @nb.njit(cache=True, inline="always")
-def sampled_shear(ux, uy, uz, axis, g, depth, y, nu):
+def sampled_shear(ux, uy, uz, axis, share, y, nu):
     """Acceleration (m/s^2) of the log-law wall stress on a fluid particle whose wall normal
-    is coordinate axis `axis` and whose |grad psi| is g, from the velocity (ux, uy, uz)
-    sampled at the distance y (m) from the wall (its tangential part: the other two axes);
-    depth as in log_law_stress."""
+    is coordinate axis `axis`, from the velocity (ux, uy, uz) sampled at the distance y (m)
+    from the wall (its tangential part: the other two axes); share as in log_law_stress."""
     return log_law_stress(0.0 if axis == 0 else ux, 0.0 if axis == 1 else uy,
-                          0.0 if axis == 2 else uz, g, depth, y, nu)
+                          0.0 if axis == 2 else uz, share, y, nu)
 
 
 @nb.njit(cache=True, inline="always")

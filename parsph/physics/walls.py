@@ -19,6 +19,23 @@
   / sum_f W_wf. The same to first order; the linear extrapolation of p_s itself leaves the
   bed's first and second wall rows 0.03 and 0.13 Pa under p_s, its second-order remainder
   (the channel at H / dx = 12, whose bed stress is 1 Pa).
+
+The wall function's share of each wall particle (with Physics.wall_law, any boundary): a wall
+particle standing for the area A_w of a wall face (Rows.area, from the case's geometry) gets
+
+    share_w = rho0 A_w / max(sum_f m_f W_wf, theta S_1)   (1/m; 0 without fluid neighbours),
+
+and a fluid particle a takes the stress rho0 u_tau^2 over the area A_w m_a W_aw / max(...)
+of each wall neighbour, its acceleration u_tau^2 sum_w share_w W_aw (forces.py).
+S_1 is the sum that one layer of water on the cubic lattice gives a wall of the first row
+(`one_layer_sum`), theta = Physics.wall_wet_layer (model.wet_sum = theta S_1): a wall under
+at least theta of a layer of water is wet and its whole area goes to the fluid over it,
+however that fluid is arranged, so that along a submerged bed the stress's force is rho0
+u_tau^2 times the bed's area exactly; a wall under less (beside the edge of a sheet, ahead
+of a front) gives its area in proportion, so that the dry wall within the kernel's reach of
+an edge does not pull on the water (theta = 0.5: the water over half a bed takes the wetted
+area plus 0.42 dx along each edge, 2.0 dx with theta = 0; tests/unit/test_wall_function.py;
+docs/validation/channel.md, "The wall function's area").
 """
 
 import math
@@ -26,11 +43,25 @@ import math
 import numba as nb
 
 from . import PAIR_MATH
-from ..kernels import w
+from ..kernels import sigma, w
 from ..neighbours import separation
 from ..particles import FLUID, WALL
 from .eos import tait_density
 from .still_water import still_density, still_pressure
+
+
+def one_layer_sum(kern, h_over_dx, dim):
+    """sum_f dx^dim W_wf over one layer of fluid on the cubic lattice of spacing dx, from a
+    wall particle of the first row (the layer one spacing above it: dx/2 either side of the
+    face): dimensionless, times rho0 the wall's sum_f m_f W_wf under one layer of water
+    (kg/m^3). 0.2097 for the Wendland kernel at h = 1.3 dx in 3-D (the whole half-space of
+    water gives 1.017 times it), 0.2117 in 2-D."""
+    h = h_over_dx
+    sig = sigma(kern, dim, h)
+    reach = int(math.ceil(2.0 * h))
+    lateral = range(-reach, reach + 1)
+    return sum(w(math.sqrt(i * i + j * j + 1.0), h, kern, sig)
+               for i in lateral for j in (lateral if dim == 3 else (0,)))
 
 
 @nb.njit(cache=True, inline="always")
@@ -43,10 +74,11 @@ def seen_velocity(v, vw, b, mirrored):
 
 
 @nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
-def generalised_wall_pass(rows, cells, model, fluid_before):
-    """p, rho and vw of every owned wall row from its fluid neighbours (walls at rest:
-    a_w = 0; records.py: Rows, Cells, Model), p no lower than model.p_floor. A wall with no
-    fluid neighbour gets p = p_background, rho = rho0, vw = v.
+def wall_pass(rows, cells, model, fluid_before):
+    """What every owned wall row takes from its fluid neighbours (records.py: Rows, Cells,
+    Model): with generalised walls (model.adami) p, rho and vw (walls at rest: a_w = 0), p no
+    lower than model.p_floor, and a wall with no fluid neighbour gets p = p_background, rho
+    = rho0, vw = v; with the wall function (model.wall_law) its share (module docstring).
     fluid_before[r] counts the fluid rows before row r: a wall whose neighbour ranges hold
     no fluid (most of a tank's walls) is settled without visiting its neighbours."""
     x = rows.x
@@ -54,6 +86,9 @@ def generalised_wall_pass(rows, cells, model, fluid_before):
     vw = rows.vw
     rho = rows.rho
     p = rows.p
+    mass = rows.mass
+    area = rows.area
+    share = rows.share
     kind = rows.kind
     owned = rows.owned
     cell = cells.cell
@@ -70,6 +105,9 @@ def generalised_wall_pass(rows, cells, model, fluid_before):
     pb = model.pb
     p_floor = model.p_floor
     still_depth = model.still_depth
+    adami = model.adami
+    wall_law = model.wall_law
+    wet_sum = model.wet_sum
     dim = model.dim
     g_up = gz if dim == 3 else gy
     n = x.shape[0]
@@ -77,7 +115,12 @@ def generalised_wall_pass(rows, cells, model, fluid_before):
     for a in nb.prange(n):
         if not owned[a] or kind[a] != WALL:
             continue
+        # a dynamic boundary's wall needs this pass only for a share of the wall function
+        shares = wall_law and area[a] > 0.0
+        if not (adami or shares):
+            continue
         sw = 0.0
+        sm = 0.0
         sp = 0.0
         sr0 = sr1 = sr2 = 0.0
         su0 = su1 = su2 = 0.0
@@ -93,6 +136,7 @@ def generalised_wall_pass(rows, cells, model, fluid_before):
                 if r2 >= r2max:
                     continue
                 wf = w(math.sqrt(r2), h, kern, sig)
+                sm += mass[f] * wf
                 pf = p[f]
                 rf = rho[f]
                 if still_depth > 0.0:
@@ -107,6 +151,10 @@ def generalised_wall_pass(rows, cells, model, fluid_before):
                 su0 += v[f, 0] * wf
                 su1 += v[f, 1] * wf
                 su2 += v[f, 2] * wf
+        if wall_law:
+            share[a] = rho0 * area[a] / max(sm, wet_sum) if sm > 0.0 and shares else 0.0
+        if not adami:
+            continue
         if sw > 0.0:
             pw = (sp + gx * sr0 + gy * sr1 + gz * sr2) / sw
             if still_depth > 0.0:

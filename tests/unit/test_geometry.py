@@ -102,3 +102,34 @@ def test_every_case_fills_its_water_exactly(name, params, lo, hi):
     err = abs(float(init.mass[fluid].sum()) / (rho * nominal) - 1)
     print(f"{name} {params}: {fluid.sum()} fluid particles fill the box exactly; mass error {err:.1e}")
     assert err <= 1e-12
+
+
+@pytest.mark.parametrize("dx", [0.04, 0.0275, 0.55 / 30])
+def test_walls_carry_their_wetted_area(dx):
+    """The wall function's areas (parsph.geometry.areas): the dam break's tank (floor and
+    the four walls to their height) and the box's five wetted faces, the 2-D tank's floor
+    and sides, the channel's bed, each summed exactly; only the first row under a face
+    carries any, one cell's face each (two on the box's edges, three on its top corners)."""
+    case, init = initial("dam_break", dx=dx)
+    height = case.p.wall_height
+    box = BOX_HI - BOX_LO
+    want = (3.22 * 1.0 + 2 * (3.22 + 1.0) * height
+            + 2 * (box[0] + box[1]) * box[2] + box[0] * box[1])
+    got = float(init.area.sum())
+    assert np.all(init.area[init.kind == FLUID] == 0.0)
+    carrying = init.area > 0
+    cells = np.unique(np.round(init.area[carrying] / dx ** 2, 1))
+    print(f"dam break dx = {dx:.5f}: wetted area {got:.9f} m^2 (exact {want:.9f}), "
+          f"{carrying.sum()} wall particles carry it, in units of dx^2: {cells}")
+    assert abs(got / want - 1) < 1e-12
+    assert set(np.round(cells).astype(int)) <= {1, 2, 3}
+    # the tank's concave corners carry none: the floor's row under x < 0 or x > 3.22
+    corner = (init.x[:, 2] < 0) & ((init.x[:, 0] < 0) | (init.x[:, 0] > 3.22))
+    assert np.all(init.area[corner] == 0.0)
+    for name, params, want in [
+            ("dam_break_2d", {"dx": dx, "a": 1.0, "height": 2.0}, 5.0 + 2 * 1.2 * 2.0),
+            ("channel", {"dx": 0.1 / 11, "lx": 2.3, "ly": 1.1}, 0.23 * 0.11)]:
+        _, other = initial(name, **params)
+        got = float(other.area.sum())
+        print(f"{name}: wetted area {got:.9f} (exact {want:.9f})")
+        assert abs(got / want - 1) < 1e-12

@@ -33,7 +33,7 @@ def model(still_depth):
     return Model(dim=3, h=h, kern=kern, sig=sigma(kern, 3, h), nu0=1e-6, rho0=1000.0, c0=20.0,
                  b=1000.0 * 20.0 ** 2 / 7, gamma=7.0, pb=0.0, gx=0.0, gy=0.0, gz=-G, fx=0.0,
                  fy=0.0, fz=0.0, ddt=DDT_NONE, delta=0.0, adami=False, wall_law=0, dx=DX,
-                 p_floor=0.0, wall_sample=0.0, slab_axis=0, psi_depth=0.5, shift_a=0.0, shift_u=0.0,
+                 p_floor=0.0, wall_sample=0.0, slab_axis=0, wet_sum=0.0, shift_a=0.0, shift_u=0.0,
                  renorm=False, cs=0.0, strain_in_pass=False, mixing_depth=0.0,
                  still_depth=still_depth)
 

@@ -1,24 +1,25 @@
 """Log-law wall function (parsph/physics/wall_function.py): the friction velocity solves the
-log law (and the sublayer law), and in the force pass a uniform stream over a wall feels
-the stress rho u_tau^2 per unit area, against the stream, with nothing along the normal."""
+log law (and the sublayer law), and in the force pass a stream over a wall feels the stress
+rho u_tau^2 per unit of the wetted area, against the stream, with nothing along the normal,
+on the lattice and on disordered water alike."""
 
 import math
 
 import numpy as np
-from bed import SIDE, water_over_bed
+from bed import SIDE, share_walls, water_over_bed
 
-from parsph.kernels import NAMES, dw, sigma
+from parsph.kernels import NAMES, sigma, w
 from parsph.particles import FLUID, WALL
 from parsph.physics.continuity import DDT_NONE
 from parsph.physics.forces import force_evaluation
 from parsph.physics.records import Model, Rates, cells_of, rows_of
+from parsph.physics.walls import one_layer_sum
 from parsph.physics.wall_function import (
     C_LOG,
     KAPPA,
     WALL_LAW_TANGENTIAL,
     Y_PLUS_SUBLAYER,
     friction_velocity,
-    psi_depth,
 )
 
 NU = 1e-6
@@ -43,14 +44,18 @@ def test_friction_velocity_in_the_sublayer():
     assert friction_velocity(0.0, y, NU) == 0.0
 
 
-def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_axis=0):
+def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_axis=0,
+                     jitter=0.0, wet=None, wet_layer=0.0):
     """A uniform stream u = (speed, 0, 0) (or u = (profile(z), 0, 0)) over a floor of three
     wall layers, periodic in x and y; p = 0 and g = 0, so the wall stress is the only force.
     wall_sample: the height of the seed's point M over each particle, in h (0: its own
-    velocity). Returns the rows, their accelerations by the walls and the box."""
+    velocity); jitter: the fluid particles moved by up to this many dx along each axis;
+    wet(x): where there is water; wet_layer: Physics.wall_wet_layer. Returns the rows, their
+    accelerations by the walls, the box's side and h."""
     side = SIDE * dx
     rows, cells, grid = water_over_bed(
-        dx, layers, (lambda z: np.full_like(z, speed)) if profile is None else profile)
+        dx, layers, (lambda z: np.full_like(z, speed)) if profile is None else profile,
+        jitter=jitter, wet=wet)
     h = 1.3 * dx
     kern = NAMES["wendland"]
     acc = np.zeros((len(rows), 3))
@@ -61,9 +66,10 @@ def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_ax
                   fz=0.0, ddt=DDT_NONE,
                   delta=0.0, adami=True, wall_law=WALL_LAW_TANGENTIAL, dx=dx, p_floor=0.0,
                   wall_sample=wall_sample * h, slab_axis=slab_axis,
-                  psi_depth=psi_depth(kern, h / dx, 3), shift_a=0.0,
+                  wet_sum=wet_layer * 1000.0 * one_layer_sum(kern, h / dx, 3), shift_a=0.0,
                   shift_u=0.0, renorm=False, cs=0.0, strain_in_pass=False,
                   mixing_depth=0.0, still_depth=0.0)
+    share_walls(rows, cells, grid, model)
     wall = np.zeros((len(rows), 3))
     rates = Rates(acc, drho, shift, rows.nu_t, wall, np.zeros(len(rows), np.uint8))
     force_evaluation(rows_of(rows), cells_of(cells, grid), model, rates)
@@ -72,49 +78,97 @@ def stream_over_wall(dx, speed, layers=8, profile=None, wall_sample=0.0, slab_ax
     fluid = rows.owned & (rows.kind == FLUID)
     if profile is None:
         assert np.array_equal(wall[fluid], acc[fluid])
-    return rows, wall, side, h, kern
+    return rows, wall, side, h
+
+
+def area_shares(rows, dx, h):
+    """Each owned fluid row's share of the wetted area over its mass, s_a = sum_w rho0 A_w
+    W_aw / sum_f m_f W_wf (1/m), and its distance y to the bed as the force pass takes it,
+    computed here from the particles directly (the walls' images included)."""
+    kern = NAMES["wendland"]
+    sig = sigma(kern, 3, h)
+    fluid = np.flatnonzero(rows.kind == FLUID)
+    walls = np.flatnonzero(rows.kind == WALL)
+    kernel = np.vectorize(lambda r: w(r, h, kern, sig) if r < 2 * h else 0.0)
+    weights = kernel(np.linalg.norm(rows.x[walls][:, None] - rows.x[fluid][None], axis=2))
+    # an owned wall's share, from all its neighbours; its periodic images carry the same
+    own = rows.owned[walls]
+    by_id = np.zeros(int(rows.id.max()) + 1)
+    by_id[rows.id[walls][own]] = (1000.0 * rows.area[walls][own]
+                                  / np.maximum(weights[own] @ rows.mass[fluid], 1e-300))
+    share = by_id[rows.id[walls]]
+    owned = rows.owned[fluid]
+    s = (share[:, None] * weights).sum(axis=0)[owned]
+    dist = np.linalg.norm(rows.x[walls][:, None] - rows.x[fluid][None], axis=2)
+    y = np.maximum(dist.min(axis=0) - 0.5 * dx, 0.25 * dx)[owned]
+    return fluid[owned], s, y
 
 
 def test_stream_feels_the_log_law_stress():
+    """Each fluid particle takes rho0 u_tau^2 over its share of the wetted area, and the
+    shares sum to the bed's area: exactly on the lattice, and on water whose particles are
+    moved by up to 0.3 dx (where the solid fraction's gradient weights, which assume the
+    lattice, gave the channel's disordered near-bed water 0.75-0.78 of the stress)."""
     dx, speed = 0.02, 2.0
-    rows, acc, side, h, kern = stream_over_wall(dx, speed)
-    fluid = rows.owned & (rows.kind == FLUID)
-    force = (rows.mass[fluid, None] * acc[fluid]).sum(axis=0) / side ** 2
-    # the weights: |grad psi| of each fluid layer, from its wall neighbours
-    sig = sigma(kern, 3, h)
-    walls = np.flatnonzero(rows.kind == WALL)
-    expected = 0.0
-    depth = 0.0
-    lattice = psi_depth(kern, h / dx, 3)
-    for z in np.unique(np.round(rows.x[fluid, 2], 12)):
-        a = np.flatnonzero(fluid & (np.abs(rows.x[:, 2] - z) < 1e-9))[0]
-        r = rows.x[a] - rows.x[walls]
-        dist = np.linalg.norm(r, axis=1)
-        near = dist < 2 * h
-        g = sum(rows.mass[w] / rows.rho[w] * dw(d, h, kern, sig) / d * rv
-                for w, d, rv in zip(walls[near], dist[near], r[near]))
-        y = max(dist[near].min() - 0.5 * dx, 0.25 * dx) if near.any() else None
-        if y is not None:
-            depth += abs(g[2]) * dx
-            expected += 1000.0 * friction_velocity(speed, y, NU) ** 2 * abs(g[2]) * dx / lattice
     tau = 1000.0 * friction_velocity(speed, 0.5 * dx, NU) ** 2
-    print(f"sum of |grad psi| dx over the layers {depth:.6f} (psi_depth {lattice:.6f}); wall "
-          f"stress {-force[0]:.3f} Pa, rho u_tau^2 at y = dx/2: {tau:.3f} Pa; normal {force[2]:.1e}")
-    # the share of the stress that the case's lattice gives each layer sums to one
-    assert abs(depth / lattice - 1) < 1e-9
-    assert abs(-force[0] / expected - 1) < 1e-9
-    assert 0.85 < -force[0] / tau < 1.0
-    assert abs(force[1]) < 1e-9 * abs(force[0]) and abs(force[2]) < 1e-9 * abs(force[0])
+    for jitter in (0.0, 0.3):
+        rows, acc, side, h = stream_over_wall(dx, speed, jitter=jitter)
+        fluid = rows.owned & (rows.kind == FLUID)
+        force = (rows.mass[fluid, None] * acc[fluid]).sum(axis=0) / side ** 2
+        rows_f, s, y = area_shares(rows, dx, h)
+        area = (rows.mass[rows_f] * s).sum() / 1000.0 / side ** 2
+        near = s > 0
+        expected = sum(rows.mass[a] * s_a * friction_velocity(speed, y_a, NU) ** 2
+                       for a, s_a, y_a in zip(rows_f[near], s[near], y[near])) / side ** 2
+        print(f"jitter {jitter} dx: shared area / bed area {area:.12f}; wall stress "
+              f"{-force[0]:.4f} Pa (the shares' sum {expected:.4f}), rho u_tau^2 at y = dx/2: "
+              f"{tau:.4f} Pa; normal {force[2]:.1e}")
+        assert abs(area - 1) < 1e-12
+        # on the lattice exactly; on the moved particles the wall normal (-grad psi) tilts
+        # a little, so the tangential speed and direction differ from the stream's (1.4e-5)
+        assert abs(-force[0] / expected - 1) < (1e-9 if jitter == 0.0 else 1e-4)
+        if jitter == 0.0:
+            # the second layer's share is read at 1.5 dx, where u_tau of the stream is lower
+            assert 0.85 < -force[0] / tau < 1.0
+            assert abs(force[1]) < 1e-9 * abs(force[0]) and abs(force[2]) < 1e-9 * abs(force[0])
+        else:
+            # particles moved nearer to the bed read a larger u_tau of the same stream
+            assert 0.9 < -force[0] / tau < 1.1
+            assert abs(force[1]) < 1e-2 * abs(force[0]) and abs(force[2]) < 1e-2 * abs(force[0])
 
 
-def test_psi_depth_is_the_continuum_half_on_wide_kernels():
-    """The lattice's sum of |grad psi| dx next to a wall: 0.489 at h = 1.3 dx (Wendland),
-    towards the continuum's 1/2 as the kernel covers more layers."""
+def shed_area(rows, h):
+    """The wall area (m^2) that the walls' shares (rows.share, from the wall pass) give the
+    owned fluid rows: sum_a m_a sum_w share_w W_aw / rho0."""
     kern = NAMES["wendland"]
-    narrow, wide = psi_depth(kern, 1.3, 3), psi_depth(kern, 2.0, 3)
-    print(f"psi_depth: {narrow:.5f} at h = 1.3 dx, {wide:.5f} at 2 dx (3-D); "
-          f"{psi_depth(kern, 1.3, 2):.5f} at 1.3 dx in 2-D")
-    assert 0.48 < narrow < 0.495 and abs(wide - 0.5) < 1e-3
+    sig = sigma(kern, 3, h)
+    fluid = np.flatnonzero(rows.owned & (rows.kind == FLUID))
+    walls = np.flatnonzero((rows.kind == WALL) & (rows.share > 0))
+    kernel = np.vectorize(lambda r: w(r, h, kern, sig) if r < 2 * h else 0.0)
+    weights = kernel(np.linalg.norm(rows.x[walls][:, None] - rows.x[fluid][None], axis=2))
+    return float(rows.mass[fluid] @ (rows.share[walls] @ weights)) / 1000.0
+
+
+def test_dry_wall_beyond_a_sheet_edge_sheds_in_proportion():
+    """Water over half of the bed (a sheet of 8 layers, two edges across the stream): with
+    wall_wet_layer 0 every wall with fluid neighbours gives all its area, the dry bed
+    within the kernel's reach of the edges too; with 0.5 (the dam breaks') a wall under
+    less than half a layer of water gives its area in proportion, so the area the water
+    takes is the wetted area's to a fraction of a spacing along each edge."""
+    dx, speed = 0.02, 2.0
+    half = 0.5 * SIDE * dx
+    wetted = half * SIDE * dx
+    edges = 2 * SIDE * dx  # the sheet's two edges (the bed is periodic along x)
+    over = {}
+    for wet_layer in (0.0, 0.5, 1.0):
+        rows, _, _, h = stream_over_wall(dx, speed, wet=lambda x: x[:, 0] < half,
+                                         wet_layer=wet_layer)
+        over[wet_layer] = (shed_area(rows, h) - wetted) / (edges * dx)
+        print(f"wall_wet_layer {wet_layer}: the water takes the wetted area plus "
+              f"{over[wet_layer]:+.3f} dx along each edge")
+    assert over[0.0] > 1.0
+    assert abs(over[0.5]) < 0.5
+    assert over[1.0] < over[0.5]
 
 
 def log_profile(u_tau):
@@ -129,19 +183,18 @@ def test_sampled_velocity_gives_the_log_law_stress():
     tau = 1000.0 * u_tau ** 2
     out = {}
     for sample in (0.0, 1.0):
-        rows, acc, side, h, kern = stream_over_wall(dx, 0.0, layers=10,
-                                                    profile=log_profile(u_tau),
-                                                    wall_sample=sample)
+        rows, acc, side, h = stream_over_wall(dx, 0.0, layers=10, profile=log_profile(u_tau),
+                                              wall_sample=sample)
         fluid = rows.owned & (rows.kind == FLUID)
         force = (rows.mass[fluid, None] * acc[fluid]).sum(axis=0) / side ** 2
         out[sample] = -force[0] / tau
         print(f"wall_sample {sample} h: wall stress / rho u_tau^2 = {out[sample]:.4f}; "
               f"normal {force[2]:.1e} Pa")
         assert abs(force[1]) < 1e-9 * abs(force[0]) and abs(force[2]) < 1e-9 * abs(force[0])
-    # the layers' shares sum to one (the test above), each particle sits on the profile,
+    # the shares sum to the bed's area (the test above), each particle sits on the profile,
     # and the Shepard mean at M of the log law is the law at the neighbours' geometric-mean
     # height: both give the profile's stress to the kernel sums' last bits (1.0000 here;
-    # 0.979 and 0.963 with the continuum's 1/2 and the law read at M's own height)
+    # 0.963 with the law read at M's own height)
     assert abs(out[0.0] - 1) < 1e-3
     assert abs(out[1.0] - 1) < 1e-3
 

@@ -40,7 +40,7 @@ def shear_eddy_viscosity(dx, h, cs, gamma, mixing_depth):
                   c0=20.0, b=1000.0 * 20.0 ** 2 / 7, gamma=7.0, pb=0.0, gx=0.0, gy=0.0, gz=0.0, fx=0.0,
                   fy=0.0, fz=0.0,
                   ddt=DDT_NONE, delta=0.0, adami=False, wall_law=WALL_LAW_OFF, dx=dx, p_floor=0.0,
-                  wall_sample=0.0, slab_axis=0, psi_depth=0.5, shift_a=0.0, shift_u=0.0, renorm=False, cs=cs, strain_in_pass=False,
+                  wall_sample=0.0, slab_axis=0, wet_sum=0.0, shift_a=0.0, shift_u=0.0, renorm=False, cs=cs, strain_in_pass=False,
                   mixing_depth=mixing_depth, still_depth=0.0)
     eddy_viscosity_pass(rows_of(rows), cells_of(cells, grid), model, rows.nu_t)
     interior = np.all((rows.x[:, :2] > 3 * h) & (rows.x[:, :2] < 0.3 - 3 * h), axis=1)

@@ -8,9 +8,11 @@ Per snapshot: the mean height over dx of the fluid in the first four layers (0 <
 1-2, 2-3, 3-4; 0.5, 1.5, 2.5, 3.5 on the starting lattice), and the share of rho u_tau^2
 that the wall function's weights give the water, sum_a V_a |grad psi_a| / (A D) with
 psi_a = sum_w V_w W_aw over the bed's lattice (V_w = dx^3), V_a = m_a / rho_a, A the bed's
-area and D the lattice's sum (parsph.physics.wall_function.psi_depth): 1 on the starting
-lattice but for V_a's compression, less where the water stands off the bed. The bed stress
-that the run reports is this share times the mean u_tau^2 of its wall function.
+area and D the lattice's sum (`psi_depth`, here; the wall function's divisor until session
+24): 1 on the starting lattice but for V_a's compression, less where the water stands off
+the bed. The bed stress that a run of that code reports is this share times the mean
+u_tau^2 of its wall function; from session 24 on the wall function shares the walls' area
+out instead, and its share is 1 on any arrangement (docs/theory.md, Wall function).
 """
 
 import csv
@@ -22,7 +24,27 @@ import h5py
 import numpy as np
 
 from parsph import kernels
-from parsph.physics.wall_function import psi_depth
+
+
+def psi_depth(kern, hx, dim):
+    """Sum over the fluid layers next to a flat wall of |grad psi| dx on the cubic lattice
+    (fluid and wall layers at (k + 1/2) dx either side of the face, the wall as deep as the
+    kernel's support), h = hx dx; dimensionless, 1/2 in the continuum."""
+    reach = int(np.ceil(2.0 * hx)) + 1
+    sig = kernels.sigma(kern, dim, hx)
+    lateral = range(-reach, reach + 1)
+    total = 0.0
+    for layer in range(reach):
+        g = 0.0
+        for k in range(reach):
+            rz = layer + 0.5 + k + 0.5
+            for i in lateral:
+                for j in (lateral if dim == 3 else (0,)):
+                    r = np.sqrt(i * i + j * j + rz * rz)
+                    if 0.0 < r < 2.0 * hx:
+                        g += kernels.dw(r, hx, kern, sig) / r * rz
+        total += abs(g)
+    return total
 
 
 def grad_psi(xf, dx, hx, kern, sig, layers):
