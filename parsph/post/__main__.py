@@ -90,9 +90,11 @@ def main(argv=None):
             t, frac, pressure, viscous, balance_pa, resolved = row[:6]
             split = (f" (layer means {row[6]:+.3f}, fluctuations {row[7]:+.3f}, p' rms "
                      f"{row[8]:.1f} Pa)" if len(row) > 6 else "")
+            factor = (f", the viscous term's shear factor {row[9]:.3f}" if len(row) > 9
+                      else "")
             sys.stdout.write(f"t = {t:7.3f} s  z/H = {frac:.2f}: pressure {pressure:+.3f} Pa"
                              f"{split}, viscous {viscous:+.3f} Pa, resolved -rho u'w' "
-                             f"{resolved:+.3f} Pa; balance -{balance_pa:.3f} Pa\n")
+                             f"{resolved:+.3f} Pa; balance -{balance_pa:.3f} Pa{factor}\n")
         sys.stdout.write(f"wrote {args.dir}/pair_stress.csv, "
                          f"{pair_stress.figure(args.dir, runs, args.png)}\n")
         return 0

@@ -21,6 +21,10 @@ mean over the rows of each layer one spacing thick, a function of z only: what a
 stress from the arrangement's anisotropy alone would be) and that of the fluctuations about
 them, with the fluctuations' rms within 2h of the plane: in the turbulent channel the
 fluctuations carry it (docs/validation/channel.md).
+
+The last column says how much of nu du/dz the viscous term passes on across each plane on
+the snapshot's own arrangement (`shear_factor`: a uniform shear imposed on its positions),
+so that the viscous part can be read against (nu + nu_T) dU/dz of the mean profile.
 """
 
 import math
@@ -72,9 +76,22 @@ def plane_forces(x, v, p, rho, m, nu, z0, lx, ly, h, kern, sig):
     return fp, fv
 
 
+def shear_factor(x, rho, m, z0, lx, ly, h, kern, sig, rho0):
+    """The viscous pair term's shear stress across z0 on the arrangement x under the uniform
+    shear u = z (1/s) with nu = 1 m^2/s, over the exact rho0 nu du/dz: 1 where the
+    discrete sums are the integrals; 0.86 on the cubic lattice at h = 1.3 dx (Wendland),
+    whose fourth moments are not isotropic at that support (tests/unit/test_pair_stress.py)."""
+    n = len(x)
+    v = np.zeros_like(x)
+    v[:, 0] = x[:, 2]
+    fv = plane_forces(x, v, np.zeros(n), rho, m, np.ones(n), z0, lx, ly, h, kern, sig)[1]
+    return -fv / (lx * ly * rho0)
+
+
 COLUMNS = ("time [s]", "z/H [-]", "pressure [Pa]", "viscous [Pa]", "rho u_tau^2 (1 - z/H) [Pa]",
            "-rho u'w' [Pa]", "pressure of the layer means [Pa]",
-           "pressure of the fluctuations [Pa]", "p' rms [Pa]")
+           "pressure of the fluctuations [Pa]", "p' rms [Pa]",
+           "viscous term's shear factor on the arrangement [-]")
 
 
 def layer_index(z, dx):
@@ -126,8 +143,10 @@ def snapshot_stress(path):
         near = np.abs(x[:, 2] - z0) < 2.0 * h
         rms = float(np.sqrt(np.mean((p - p_mean)[near] ** 2))) if near.any() else 0.0
         area = lx * ly
+        factor = shear_factor(x, rho, m, z0, lx, ly, h, kern, sig, phys["rho0"])
         out.append((float(d["attrs"]["time"]), frac, fp / area, fv / area,
-                    phys["rho0"] * u_tau2 * (1.0 - frac), resolved, fm / area, ff / area, rms))
+                    phys["rho0"] * u_tau2 * (1.0 - frac), resolved, fm / area, ff / area, rms,
+                    factor))
     return out
 
 

@@ -87,3 +87,31 @@ def test_pressure_split_into_layer_means_and_fluctuations():
     assert abs(means - stress(hydro)) < 0.05 * abs(stress(hydro))
     assert abs(fluct) < 1e-9
     assert abs(np.std(p - mean) / 20.0 - 1.0) < 0.05
+
+
+def test_shear_factor_of_the_arrangement():
+    """What the viscous term passes on of rho nu du/dz (shear_factor): 0.86 on the cubic
+    lattice at h = 1.3 dx (its fourth moments anisotropic at that support: for a normal
+    strain the same sums give 1.05), within 2 % of 1 at h = 2.5 dx, and near 1 on the
+    lattice jittered by 0.3 dx (the channel's own arrangements read 0.86-0.96,
+    docs/validation/channel.md)."""
+    from parsph.post.pair_stress import shear_factor
+    dx, rho0 = 0.01, 1000.0
+    lx = ly = 0.12
+    kern = NAMES["wendland"]
+    x0 = lattice((0.0, 0.0, 0.0), (lx, ly, 0.12), dx, 3).x
+    n = len(x0)
+    rho, m = np.full(n, rho0), np.full(n, rho0 * dx ** 3)
+
+    def factor(x, h_over_dx):
+        h = h_over_dx * dx
+        return shear_factor(x, rho, m, 0.06, lx, ly, h, kern, sigma(kern, 3, h), rho0)
+
+    jitter = x0 + np.random.default_rng(3).uniform(-0.3, 0.3, x0.shape) * dx
+    jitter[:, :2] %= lx
+    f13, f25, fj = factor(x0, 1.3), factor(x0, 2.5), factor(jitter, 1.3)
+    print(f"shear factor: lattice h = 1.3 dx {f13:.4f}, 2.5 dx {f25:.4f}; jittered 0.3 dx "
+          f"at 1.3 dx {fj:.4f}")
+    assert abs(f13 - 0.8625) < 0.002
+    assert abs(f25 - 1.0) < 0.02
+    assert 0.93 < fj < 1.03
