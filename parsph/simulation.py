@@ -37,6 +37,7 @@ from .physics.continuity import DDT
 from .physics.eos import pressure_pass
 from .physics.forces import force_evaluation
 from .physics.records import Carried, Model, Rates, cells_of, rows_of
+from .physics.still_water import with_still_water
 from .physics.turbulence import eddy_viscosity_pass
 from .physics.wall_function import mode as wall_mode
 from .physics.walls import one_layer_sum, wall_pass
@@ -313,8 +314,8 @@ class Simulation:
         t0 = time.perf_counter()
         pressure_pass(ps.rho, ps.kind, ps.p, ph.rho0, self.b, ph.gamma, ph.p_background,
                       not self.adami)
-        rows, cells = rows_of(ps), cells_of(cl, self.grid)
         model = self.model()
+        rows, cells = with_still_water(rows_of(ps), model), cells_of(cl, self.grid)
         fluid_before = fluid_prefix(ps.kind)
         if self.adami or ph.wall_law:
             wall_pass(rows, cells, model, fluid_before)

@@ -69,7 +69,7 @@ from .momentum import (
     pressure_factor,
     viscous_factor,
 )
-from .still_water import still_density, still_pressure
+from .still_water import still_density_at, still_pressure_at, with_still_water
 from .bands import pair_sums
 from .shifting import gradient_add, shift_velocity, surface_add, surface_threshold
 from .turbulence import (
@@ -99,19 +99,20 @@ def force_evaluation(rows, cells, model, rates, fluid_before=None, bands=None):
     not given)."""
     if fluid_before is None:
         fluid_before = fluid_prefix(rows.kind)
+    rows = with_still_water(rows, model)
     bands = nb.get_num_threads() if bands is None else bands
     force_pass_for(model)(rows, cells, model, rates,
                           pair_sums(model, cells, rows.kind, fluid_before, bands))
 
 
 @nb.njit(cache=True, inline="always")
-def row_state(rows, a, model, g_up):
+def row_state(rows, a, model):
     """What the pair terms take of row a: rho (kg/m^3), m (kg), V = m/rho (m^3),
     (p - p_s)/rho^2 with p_s the still water's pressure (m^5/(kg s^2)), nu_0 + nu_T (m^2/s)."""
     rho_a = rows.rho[a]
     m = rows.mass[a]
-    p = rows.p[a] - still_pressure(rows.x[a, model.dim - 1], model.still_depth, model.rho0, g_up,
-                                   model.b, model.gamma)
+    p = rows.p[a] - still_pressure_at(rows.x[a, model.dim - 1], model.still_depth, model.b,
+                                      rows.p_pow[a] if model.still_depth > 0.0 else 0.0)
     return rho_a, m, m / rho_a, p / (rho_a * rho_a), model.nu0 + rows.nu_t[a]
 
 
@@ -195,6 +196,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
         shift = rates.shift
         surface = rates.surface
         surface_old = rows.surface  # the free-surface flags of the last evaluation
+        rho_pow = rows.rho_pow  # the still water's density over rho0 at each row (still_water.py)
         nu_t_next = rates.nu_t
         wall_acc = rates.wall
         fluid_before = sums.fluid_before
@@ -257,7 +259,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
             az = gz + model.fz
             if still_depth > 0.0 and x[a, dim - 1] < still_depth:
                 # the still water's pressure gradient, exactly: -(1/rho) d p_s / dz
-                rs = still_density(x[a, dim - 1], still_depth, rho0, g_up, b, gamma)
+                rs = still_density_at(rho0, rho_pow[a])
                 if dim == 3:
                     az -= rs / rho[a] * g_up
                 else:
@@ -290,9 +292,9 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                     continue
             ia = fluid_before[a]
             sa = base + (ia & mask)  # the row's slot in the band's rings
-            rho_a, ma, va, pa_rho2, nu_a = row_state(rows, a, model, g_up)
+            rho_a, ma, va, pa_rho2, nu_a = row_state(rows, a, model)
             if still_ddt:
-                rs_a = still_density(x[a, dim - 1], still_depth, rho0, g_up, b, gamma)
+                rs_a = still_density_at(rho0, rho_pow[a])
             # row a's sums so far (from the rows before it), carried on in registers
             ax = acc[a, 0] if own else 0.0
             ay = acc[a, 1] if own else 0.0
@@ -314,7 +316,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                     dw_r = dwv / r
                     ib = fluid_before[j]
                     sb = base + (ib & mask)
-                    rho_b, mb, vb, pb_rho2, nu_b = row_state(rows, j, model, g_up)
+                    rho_b, mb, vb, pb_rho2, nu_b = row_state(rows, j, model)
                     if not (fluid_a and fluid_b):
                         # a fluid row f and a wall row w, r = x_f - x_w: the fluid's terms (the
                         # wall's too with dynamic boundaries)
@@ -401,8 +403,7 @@ def _band_pass_for(DIM, KERN, DDT, ADAMI, WALL_LAW, STRAIN, SHIFTING, RENORM):
                     if ddt != DDT_NONE:
                         k_ddt = diffusion_factor(ddt_coeff, r2, eta2, dw_r)
                         if still_ddt:
-                            psi_ab = (rho_a - rho_b) - (rs_a - still_density(
-                                x[j, dim - 1], still_depth, rho0, g_up, b, gamma))
+                            psi_ab = (rho_a - rho_b) - (rs_a - still_density_at(rho0, rho_pow[j]))
                             psi_ba = -psi_ab
                         else:
                             psi_ab, psi_ba = density_differences(ddt, rho_a, rho_b,

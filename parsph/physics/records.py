@@ -5,7 +5,8 @@ cost. Records are made by the scheduler (parsph.simulation) once per evaluation:
 
 - Rows: the particle columns a pass reads (parsph.particles; SI units), with the shifting's
   free-surface flags of the last evaluation (the force pass writes this evaluation's into
-  Rates).
+  Rates), and the still water's q^(gamma/(gamma-1)) and q^(1/(gamma-1)) at every row
+  (still_water.with_still_water; empty where the model has no still water).
 - Cells: the cell list (parsph.neighbours): the cell of every row, the 9 row ranges of
   every cell's neighbour columns, and where a point falls: the rank's cell box (first
   global cell, cells per axis) and the global grid (origin, cell size; m).
@@ -37,7 +38,9 @@ parallel=True, Numba 0.68 lost the writes to an array bound by a multi-target as
 
 from collections import namedtuple
 
-Rows = namedtuple("Rows", "x v vw rho p mass nu_t kind owned surface area share")
+import numpy as np
+
+Rows = namedtuple("Rows", "x v vw rho p mass nu_t kind owned surface area share p_pow rho_pow")
 Cells = namedtuple("Cells", "cell ranges lo dims origin size")
 Model = namedtuple("Model", [
     "dim", "h", "kern", "sig",  # geometry of the kernel
@@ -59,10 +62,14 @@ Carried = namedtuple("Carried", "acc drho shift")
 Sums = namedtuple("Sums", "fluid_before bounds starts window strain grad wall corr")
 
 
+NO_ROWS = np.zeros(0)
+
+
 def rows_of(ps):
-    """The Rows record of a Particles set (views, no copies)."""
+    """The Rows record of a Particles set (views, no copies; the still water's powers empty:
+    still_water.with_still_water makes them)."""
     return Rows(ps.x, ps.v, ps.vw, ps.rho, ps.p, ps.mass, ps.nu_t, ps.kind, ps.owned, ps.surface,
-                ps.area, ps.share)
+                ps.area, ps.share, NO_ROWS, NO_ROWS)
 
 
 def cells_of(cl, grid):

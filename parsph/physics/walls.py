@@ -47,7 +47,7 @@ from ..kernels import sigma, w
 from ..neighbours import separation
 from ..particles import FLUID, WALL
 from .eos import tait_density
-from .still_water import still_density, still_pressure
+from .still_water import still_density_at, still_pressure_at, with_still_water
 
 
 def one_layer_sum(kern, h_over_dx, dim):
@@ -73,8 +73,14 @@ def seen_velocity(v, vw, b, mirrored):
     return v[b, 0], v[b, 1], v[b, 2]
 
 
-@nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
 def wall_pass(rows, cells, model, fluid_before):
+    """The wall pass (`_wall_pass`) on the rows with the still water's columns where the model
+    has one (still_water.with_still_water)."""
+    _wall_pass(with_still_water(rows, model), cells, model, fluid_before)
+
+
+@nb.njit(cache=True, parallel=True, fastmath=PAIR_MATH)
+def _wall_pass(rows, cells, model, fluid_before):
     """What every owned wall row takes from its fluid neighbours (records.py: Rows, Cells,
     Model): with generalised walls (model.adami) p, rho and vw (walls at rest: a_w = 0), p no
     lower than model.p_floor, and a wall with no fluid neighbour gets p = p_background, rho
@@ -89,6 +95,8 @@ def wall_pass(rows, cells, model, fluid_before):
     mass = rows.mass
     area = rows.area
     share = rows.share
+    p_pow = rows.p_pow
+    rho_pow = rows.rho_pow
     kind = rows.kind
     owned = rows.owned
     cell = cells.cell
@@ -109,7 +117,6 @@ def wall_pass(rows, cells, model, fluid_before):
     wall_law = model.wall_law
     wet_sum = model.wet_sum
     dim = model.dim
-    g_up = gz if dim == 3 else gy
     n = x.shape[0]
     r2max = 4.0 * h * h
     for a in nb.prange(n):
@@ -141,8 +148,8 @@ def wall_pass(rows, cells, model, fluid_before):
                 rf = rho[f]
                 if still_depth > 0.0:
                     zf = x[f, dim - 1]
-                    pf -= still_pressure(zf, still_depth, rho0, g_up, b, gamma)
-                    rf -= still_density(zf, still_depth, rho0, g_up, b, gamma)
+                    pf -= still_pressure_at(zf, still_depth, b, p_pow[f])
+                    rf -= still_density_at(rho0, rho_pow[f])
                 sw += wf
                 sp += pf * wf
                 sr0 += rf * rx * wf
@@ -158,7 +165,7 @@ def wall_pass(rows, cells, model, fluid_before):
         if sw > 0.0:
             pw = (sp + gx * sr0 + gy * sr1 + gz * sr2) / sw
             if still_depth > 0.0:
-                pw += still_pressure(x[a, dim - 1], still_depth, rho0, g_up, b, gamma)
+                pw += still_pressure_at(x[a, dim - 1], still_depth, b, p_pow[a])
             pw = max(pw, p_floor)
             vw[a, 0] = 2.0 * v[a, 0] - su0 / sw
             vw[a, 1] = 2.0 * v[a, 1] - su1 / sw
