@@ -65,9 +65,10 @@ twins a 5 % step apart; at 0.5 the pressure noise grows (docs/validation/channel
 time step and the eddy viscosity's renewal"). 1.7 times less wall time than CFL 0.2 with nu_T
 every step.
 Cost: one eddy turnover H / u_tau = 3.2 s is about 21,000 steps at CFL 0.3 (c0 = 9.9 m/s),
-2.6e9 particle-steps at the seed's size, about 40 min on 2 cores (1.1e6 particle-steps/s over
-the first 400 steps on 2 ranks); the default t_end = 30 s is about 9 turnovers, 6 h. At
-H / dx = 12 on 2H x 1H (4,320 particles) a simulated second is about 50 s on one core.
+2.6e9 particle-steps at the seed's size, about 1 h on 2 ranks (6.1 steps/s, 7.6e5
+particle-steps/s, on session 25's slower machine); the default t_end = 30 s is about 9
+turnovers, 9 h. At H / dx = 12 on 2H x 1H (4,320 particles) a simulated second is about
+45 s on one core (docs/performance.md: the still water's powers once a row).
 """
 
 import math
