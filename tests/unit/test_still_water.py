@@ -9,7 +9,8 @@ from parsph.particles import FLUID
 from parsph.physics.eos import tait_pressure
 from parsph.physics.forces import force_evaluation
 from parsph.physics.records import Rates, cells_of, rows_of
-from parsph.physics.still_water import still_density, still_pressure
+from parsph.physics.still_water import (still_density, still_density_at, still_pressure,
+                                        still_pressure_at, still_rows)
 
 RHO0, C0, GAMMA, G, DEPTH = 1000.0, 9.9, 7.0, 9.81, 0.1
 B = RHO0 * C0 * C0 / GAMMA
@@ -42,6 +43,21 @@ def test_profile_is_the_eos_in_hydrostatic_equilibrium():
     # the cases' numpy form is the same function
     assert np.allclose(still_water_density(DEPTH - z, RHO0, C0, GAMMA, G), rho, rtol=1e-14)
 
+
+
+def test_powers_once_a_row_give_the_same_values():
+    """still_rows' powers of q, taken by still_pressure_at and still_density_at, are
+    still_pressure's and still_density's to the bit, under the surface and above it."""
+    z = np.linspace(-0.01, DEPTH + 0.02, 57)
+    x = np.zeros((len(z), 3))
+    x[:, 2] = z
+    p_pow, rho_pow = np.empty(len(z)), np.empty(len(z))
+    still_rows(x, 3, DEPTH, RHO0, -G, B, GAMMA, p_pow, rho_pow)
+    for zi, pp, rp in zip(z, p_pow, rho_pow):
+        assert still_pressure_at(zi, DEPTH, B, pp) == still_pressure(zi, DEPTH, RHO0, -G, B, GAMMA)
+        assert still_density_at(RHO0, rp) == still_density(zi, DEPTH, RHO0, -G, B, GAMMA)
+    assert still_pressure_at(DEPTH + 0.01, DEPTH, B, p_pow[-1]) == 0.0
+    assert still_density_at(RHO0, rho_pow[-1]) == RHO0
 
 def test_channel_start_is_an_equilibrium(tmp_path):
     """From the log-law start over the still water's density the force pass gives no density
