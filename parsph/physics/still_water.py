@@ -58,7 +58,6 @@ def still_density(z, depth, rho0, g_up, b, gamma):
     return rho0 * _q(z, depth, rho0, g_up, b, gamma) ** (1.0 / (gamma - 1.0))
 
 
-
 @nb.njit(cache=True, fastmath=PAIR_MATH)
 def still_rows(x, dim, depth, rho0, g_up, b, gamma, p_pow, rho_pow):
     """q^(gamma/(gamma-1)) and q^(1/(gamma-1)) at every row's height x[:, dim - 1] (m), into
