@@ -44,20 +44,6 @@ def _q(z, depth, rho0, g_up, b, gamma):
     return 1.0 - (1.0 - 1.0 / gamma) * rho0 * g_up * (depth - z) / b
 
 
-@nb.njit(cache=True, inline="always")
-def still_pressure(z, depth, rho0, g_up, b, gamma):
-    """p_s (Pa) at height z (m); 0 above the surface and when depth <= 0."""
-    if depth <= 0.0 or z >= depth:
-        return 0.0
-    return b * (_q(z, depth, rho0, g_up, b, gamma) ** (gamma / (gamma - 1.0)) - 1.0)
-
-
-@nb.njit(cache=True, inline="always")
-def still_density(z, depth, rho0, g_up, b, gamma):
-    """rho_s (kg/m^3) at height z (m): the EOS's density at p_s; rho0 above the surface."""
-    return rho0 * _q(z, depth, rho0, g_up, b, gamma) ** (1.0 / (gamma - 1.0))
-
-
 @nb.njit(cache=True, fastmath=PAIR_MATH)
 def still_rows(x, dim, depth, rho0, g_up, b, gamma, p_pow, rho_pow):
     """q^(gamma/(gamma-1)) and q^(1/(gamma-1)) at every row's height x[:, dim - 1] (m), into
@@ -70,8 +56,7 @@ def still_rows(x, dim, depth, rho0, g_up, b, gamma, p_pow, rho_pow):
 
 @nb.njit(cache=True, inline="always")
 def still_pressure_at(z, depth, b, p_pow):
-    """p_s (Pa) at height z (m) from the row's q^(gamma/(gamma-1)) (still_rows): the same
-    expression as still_pressure's, so that the passes' products fuse as they did."""
+    """p_s (Pa) at height z (m) from the row's q^(gamma/(gamma-1)) (still_rows)."""
     if depth <= 0.0 or z >= depth:
         return 0.0
     return b * (p_pow - 1.0)
@@ -81,6 +66,19 @@ def still_pressure_at(z, depth, b, p_pow):
 def still_density_at(rho0, rho_pow):
     """rho_s (kg/m^3) from the row's q^(1/(gamma-1)) (still_rows)."""
     return rho0 * rho_pow
+
+
+@nb.njit(cache=True, inline="always")
+def still_pressure(z, depth, rho0, g_up, b, gamma):
+    """p_s (Pa) at height z (m); 0 above the surface and when depth <= 0."""
+    q = _q(z, depth, rho0, g_up, b, gamma)
+    return still_pressure_at(z, depth, b, q ** (gamma / (gamma - 1.0)))
+
+
+@nb.njit(cache=True, inline="always")
+def still_density(z, depth, rho0, g_up, b, gamma):
+    """rho_s (kg/m^3) at height z (m): the EOS's density at p_s; rho0 above the surface."""
+    return still_density_at(rho0, _q(z, depth, rho0, g_up, b, gamma) ** (1.0 / (gamma - 1.0)))
 
 
 def with_still_water(rows, model):
