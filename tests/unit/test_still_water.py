@@ -44,7 +44,6 @@ def test_profile_is_the_eos_in_hydrostatic_equilibrium():
     assert np.allclose(still_water_density(DEPTH - z, RHO0, C0, GAMMA, G), rho, rtol=1e-14)
 
 
-
 def test_powers_once_a_row_give_the_same_values():
     """still_rows' powers of q, taken by still_pressure_at and still_density_at, are
     still_pressure's and still_density's to the bit, under the surface and above it."""
@@ -58,6 +57,7 @@ def test_powers_once_a_row_give_the_same_values():
         assert still_density_at(RHO0, rp) == still_density(zi, DEPTH, RHO0, -G, B, GAMMA)
     assert still_pressure_at(DEPTH + 0.01, DEPTH, B, p_pow[-1]) == 0.0
     assert still_density_at(RHO0, rho_pow[-1]) == RHO0
+
 
 def test_channel_start_is_an_equilibrium(tmp_path):
     """From the log-law start over the still water's density the force pass gives no density
