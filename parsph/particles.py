@@ -117,12 +117,24 @@ class Particles:
         self.owned = self.owned[:0]
         return Particles(len(owned), owned=owned, **cols)
 
+    def restrict(self, mask):
+        """The rows where `mask` holds (this set is consumed, as by extract)."""
+        return self.extract(mask)
+
+    def append(self, parts):
+        """These rows followed by the rows of `parts` (all consumed; see concatenate)."""
+        return Particles.concatenate([self] + list(parts))
+
     def _release(self, names):
         """Replace columns `names` by empty ones (`owned` is emptied by the caller once the
         last column is gone, as it may be the index of the rows being moved out)."""
         for name in names:
             dtype, width = COLUMNS[name]
             setattr(self, name, np.zeros((0, 3) if width == 3 else (0,), dtype=dtype))
+
+    def values(self, name, index):
+        """Column `name` of the rows `index` (a copy; see gather)."""
+        return gather(getattr(self, name), index)
 
     def permute(self, order):
         """Reorder every column in place by the index array `order`, one column at a time."""
@@ -149,7 +161,8 @@ class Particles:
 
 
 def pack(ps, index, names):
-    """Rows `index` of columns `names` as one contiguous float64 buffer (m, ncol).
+    """Rows `index` of columns `names` of `ps` (a Particles or joined.Joined set) as one
+    contiguous float64 buffer (m, ncol).
 
     Integer columns travel bit for bit (int64 viewed as float64; uint8 cast exactly)."""
     index = np.asarray(index)
@@ -158,7 +171,7 @@ def pack(ps, index, names):
     buf = np.empty((m, sum(widths)), dtype=np.float64)
     col = 0
     for name, width in zip(names, widths):
-        src = gather(getattr(ps, name), index)
+        src = ps.values(name, index)
         if src.dtype == np.int64:
             src = src.view(np.float64)
         buf[:, col:col + width] = src.reshape(m, width)

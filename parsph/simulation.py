@@ -19,6 +19,7 @@ from .config import ConfigError
 from .geometry import Region
 from .integrator import correct, drift_predict, rate_maxima, time_step
 from .io import hdf5
+from .joined import Joined
 from .kernels import NAMES as KERNELS
 from .kernels import sigma
 from .memory import peak_rss, rss_now
@@ -162,6 +163,7 @@ class Simulation:
         Allreduce of the column histogram), then let the particles follow, neighbour to
         neighbour. `work`: see load. Returns the rows this rank owns afterwards."""
         t0 = time.perf_counter()
+        owned = Joined.of(owned).materialise()
         axis = self.slab_axis
         cols = self.grid.coord(owned.x, axis)
         self._move_faces(column_histogram(self.comm, cols, int(self.grid.shape[axis]),
@@ -209,7 +211,7 @@ class Simulation:
                           x=init.x[mine], v=init.v[mine], rho=init.rho[mine],
                           mass=init.mass[mine], area=init.area[mine])
         del init, mine
-        owned, _ = self._check_positions(owned)
+        owned, _ = self._check_positions(Joined.of(owned))
         self._check_wall_area(owned)
         self.n_global = int(self.comm.sum_int([len(owned)])[0])
         generated = len(owned)
@@ -295,13 +297,14 @@ class Simulation:
     # -- one force evaluation ------------------------------------------------------------------
 
     def _assemble(self, owned):
-        """Owned rows after a drift -> owned + halo rows sorted by (cell, id), cell list."""
+        """Owned rows after a drift -> owned + halo rows sorted by (cell, id), cell list. The
+        rows are joined once, in the sorted order (joined.py)."""
         t0 = time.perf_counter()
-        owned = self.halo.migrate(owned)
+        owned = self.halo.migrate(Joined.of(owned))
         rows = self.halo.build(owned)
         t1 = time.perf_counter()
         order, cells = build(self.grid, rows.x, rows.id)
-        rows.permute(order)
+        rows = rows.sorted(order)
         self.halo.reorder(order)
         self.ps, self.cells = rows, cells
         t2 = time.perf_counter()
@@ -428,7 +431,7 @@ class Simulation:
         if self.comm.is_root:
             log.info("outflow: %d fluid particle(s) left the domain at t = %.6g s "
                      "(%d so far)", gone, self.t + self.dt, self.outflow_count)
-        return owned.take(~leaving, STATE), ~leaving
+        return owned.restrict(~leaving), ~leaving
 
     # -- the step ------------------------------------------------------------------------------
 
@@ -440,12 +443,12 @@ class Simulation:
         every = self.run_opts.balance_every
         check = every and self.comm.size > 1 and (self.step + 1) % every == 0
         work = self._work() if check and self.run_opts.balance_cost == "work" else None
-        # the old rows, their cell list and wall force are remade by the next evaluation:
-        # released before and while the owned rows are copied out
+        # the old cell list and wall force are remade by the next evaluation; the owned rows
+        # stay where they are until the next sort copies them (joined.py)
         self.ps = self.cells = self.wall_acc = None
-        owned = ps.extract(ps.owned, STATE)
+        self.halo.wrap(ps.x)  # the halo rows too: they are dropped
+        owned = Joined(ps, ps.owned, STATE)
         del ps
-        self.halo.wrap(owned.x)
         owned, kept = self._check_positions(owned)
         if kept is not None and work is not None:
             work = work[kept]  # the rows the outflow removed leave the balance too
@@ -457,6 +460,7 @@ class Simulation:
             self.balance_log.append((self.step + 1, self.t + self.dt, load,
                                      self.slabs.faces.tolist()))
         self._assemble(owned)
+        del owned  # its positions, made for the check, would outlive the rows otherwise
         acc, drho = self._evaluate()
         ps = self.ps
         t0 = time.perf_counter()

@@ -15,7 +15,7 @@ same messages, and so that the per-step sort can remap the rows (`reorder`).
 import numpy as np
 from mpi4py import MPI
 
-from ..particles import HALO, STATE, Particles, ncols, pack, unpack, write_columns
+from ..particles import HALO, STATE, ncols, pack, unpack, write_columns
 
 LEFTWARD = 11  # message tags: direction of travel along the slab axis
 RIGHTWARD = 12
@@ -85,6 +85,8 @@ class Halo:
 
     def migrate(self, ps, multihop=False):
         """Owned rows `ps` (halo rows already dropped; consumed) -> the rows this rank owns now.
+        `ps` is a Particles set, or a joined.Joined one (the step loop's: the result is then one
+        too, its columns not copied).
 
         In the step loop a particle moves at most one slab (checked). After the faces moved
         (multihop) particles travel neighbour to neighbour until every one is home: one
@@ -111,9 +113,8 @@ class Halo:
             from_left, from_right = self._swap(pack(ps, np.flatnonzero(go_left), STATE),
                                                pack(ps, np.flatnonzero(go_right), STATE),
                                                ncols(STATE))
-            kept = ps.extract(~away) if np.any(away) else ps
-            ps = Particles.concatenate([kept, unpack(from_left, STATE, True),
-                                        unpack(from_right, STATE, True)])
+            kept = ps.restrict(~away) if np.any(away) else ps
+            ps = kept.append([unpack(from_left, STATE, True), unpack(from_right, STATE, True)])
             if not multihop:
                 return ps
 
@@ -121,7 +122,7 @@ class Halo:
 
     def build(self, ps):
         """Owned rows `ps` (consumed) -> owned rows followed by halo rows (slab neighbours,
-        then images)."""
+        then images), of the type of `ps` (Particles, or joined.Joined)."""
         n = len(ps)
         ax = self.slabs.axis
         col = self.grid.coord(ps.x, ax)
@@ -137,8 +138,7 @@ class Halo:
         nl, nr = len(from_left), len(from_right)
         self.recv_left = np.arange(n, n + nl)
         self.recv_right = np.arange(n + nl, n + nl + nr)
-        parts = [ps, unpack(from_left, HALO, False), unpack(from_right, HALO, False)]
-        allrows = Particles.concatenate(parts)
+        allrows = ps.append([unpack(from_left, HALO, False), unpack(from_right, HALO, False)])
         self.images = []
         for iax in self.image_axes:
             c = self.grid.coord(allrows.x, iax)
@@ -154,7 +154,7 @@ class Halo:
                 imgs.append(img)
             src = np.concatenate([low, high])
             self.images.append((src, np.arange(start, start + len(src))))
-            allrows = Particles.concatenate([allrows] + imgs)
+            allrows = allrows.append(imgs)
         return allrows
 
     def reorder(self, order):

@@ -1,0 +1,174 @@
+"""The rows of a rank joined once a step, straight into cell order.
+
+Between two force evaluations the rows a rank will hold come from four places: the owned rows
+of the last evaluation that stay (rows `keep` of the old set, where they are), the particles
+that migrated in, the neighbours' halo copies and the periodic images. Joined after each stage
+by Particles.concatenate and then sorted, every column was copied two (one rank) to five
+times a step. A Joined set holds them as the old set's rows `keep` followed by one set of the
+rest (`extra`), in the layout the concatenations gave, and copies each column once, into
+cell order (`sorted`): the same rows in the same order with the same values, so the same bits.
+
+The old set's columns outside `carried` are not carried over: they read as zero, as after
+Particles.extract(keep, carried). Reads of a whole column (`ps.kind`, `ps.id`) are copies;
+the positions are made once per stage and kept (`x`).
+"""
+
+import numba as nb
+import numpy as np
+
+from .particles import COLUMNS, Particles, gather, rows_index
+
+
+class Joined:
+    """Rows `keep` (increasing indices; None: all) of `base`, then the rows of `extra`.
+
+    The base set is consumed: its columns outside `carried` are released at once, the others
+    by `sorted`, one at a time as each is copied out."""
+
+    def __init__(self, base, keep=None, carried=tuple(COLUMNS), extra=None):
+        self.base = base
+        if keep is not None:
+            keep = rows_index(keep)
+            if len(keep) == len(base):
+                keep = None  # increasing and as many as the rows: every row, in order
+        self.keep = keep
+        self.carried = frozenset(carried)
+        base._release(set(COLUMNS) - self.carried)
+        self.extra = extra if extra is not None else Particles(0)
+        self._x = None
+
+    @classmethod
+    def of(cls, ps):
+        """`ps` as a Joined set (itself if it is one; a Particles set whole, uncopied)."""
+        return ps if isinstance(ps, Joined) else cls(ps)
+
+    @property
+    def n_base(self):
+        return len(self.base) if self.keep is None else len(self.keep)
+
+    def __len__(self):
+        return self.n_base + len(self.extra)
+
+    @property
+    def x(self):
+        """Positions (n, 3), made once and kept (the base's own array when that is all)."""
+        if self._x is None:
+            bx = self.base.x if self.keep is None else gather(self.base.x, self.keep)
+            self._x = bx if len(self.extra) == 0 else np.concatenate([bx, self.extra.x])
+        return self._x
+
+    def __getattr__(self, name):
+        # a whole column other than x, read like a Particles set's (a copy)
+        if name in COLUMNS or name == "owned":
+            return self.values(name, np.arange(len(self)))
+        raise AttributeError(name)
+
+    def values(self, name, index):
+        """Column `name` (or "owned") of the rows `index` (a copy)."""
+        index = rows_index(index)
+        nb_ = self.n_base
+        if name == "owned":
+            dtype, width = np.bool_, 1
+        else:
+            dtype, width = COLUMNS[name]
+        out = np.zeros((len(index), 3) if width == 3 else (len(index),), dtype=dtype)
+        in_base = index < nb_
+        if name == "owned" or name in self.carried:
+            rows = index[in_base]
+            if self.keep is not None:
+                rows = self.keep[rows]
+            out[in_base] = gather(getattr(self.base, name), rows)
+        if len(self.extra):
+            out[~in_base] = gather(getattr(self.extra, name), index[~in_base] - nb_)
+        return out
+
+    def take(self, index, names=tuple(COLUMNS)):
+        """A new Particles set with rows `index` of columns `names`."""
+        index = rows_index(index)
+        return Particles(len(index), owned=self.values("owned", index),
+                         **{name: self.values(name, index) for name in names})
+
+    def restrict(self, mask):
+        """The rows where `mask` holds (no column copied but the positions)."""
+        mask = np.asarray(mask, dtype=np.bool_)
+        nb_ = self.n_base
+        keep = np.flatnonzero(mask[:nb_]) if self.keep is None else self.keep[mask[:nb_]]
+        extra = self.extra.take(mask[nb_:]) if len(self.extra) else None
+        out = Joined(self.base, keep, self.carried, extra)
+        if self._x is not None:
+            out._x = self._x[mask]
+        return out
+
+    def append(self, parts):
+        """These rows followed by the rows of the Particles sets `parts` (consumed)."""
+        parts = [p for p in parts if len(p)]
+        if not parts:
+            return self
+        x = None if self._x is None else np.concatenate([self._x] + [p.x for p in parts])
+        out = Joined(self.base, self.keep, self.carried,
+                     Particles.concatenate([self.extra] + parts))
+        out._x = x
+        return out
+
+    def materialise(self):
+        """The rows as one Particles set (the base itself when it is all of them)."""
+        if self.keep is None and len(self.extra) == 0 and self.carried == set(COLUMNS):
+            return self.base
+        return self.sorted(np.arange(len(self)))
+
+    def sorted(self, order):
+        """A Particles set of the rows in `order` (a permutation of range(len(self))), each
+        column copied once; this set and its base are consumed."""
+        order = np.ascontiguousarray(order, dtype=np.int64)
+        n, nb_ = len(order), self.n_base
+        keep = np.zeros(0, dtype=np.int64) if self.keep is None else self.keep
+        every = self.keep is None
+        cols = {}
+        for name in ("owned",) + tuple(COLUMNS):
+            dtype, width = (np.bool_, 1) if name == "owned" else COLUMNS[name]
+            carried = name == "owned" or name in self.carried
+            out = (np.empty if carried else np.zeros)((n, 3) if width == 3 else n, dtype=dtype)
+            gather_rows = _gather_joined3 if width == 3 else _gather_joined
+            gather_rows(out, order, nb_, keep, every, getattr(self.base, name),
+                        getattr(self.extra, name), carried)
+            cols[name] = out
+            if name != "owned":
+                self.base._release((name,))
+                self.extra._release((name,))
+        self.base.owned = self.base.owned[:0]
+        self.extra.owned = self.extra.owned[:0]
+        self._x = None
+        return Particles(n, **cols)
+
+
+@nb.njit(cache=True)
+def _gather_joined(out, order, n_base, keep, every, base, extra, from_base):
+    """out[i] = row order[i] of (the base's rows keep, or all of them when `every`; then
+    extra's rows); the base's rows are left as they are (zero) when not from_base. One
+    column of one value a row (as fast as np.take)."""
+    for i in range(order.shape[0]):
+        j = order[i]
+        if j < n_base:
+            if from_base:
+                out[i] = base[j if every else keep[j]]
+        else:
+            out[i] = extra[j - n_base]
+
+
+@nb.njit(cache=True)
+def _gather_joined3(out, order, n_base, keep, every, base, extra, from_base):
+    """_gather_joined for (n, 3) columns (the three values written out: 1.5 times as fast
+    as np.take along axis 0)."""
+    for i in range(order.shape[0]):
+        j = order[i]
+        if j < n_base:
+            if from_base:
+                r = j if every else keep[j]
+                out[i, 0] = base[r, 0]
+                out[i, 1] = base[r, 1]
+                out[i, 2] = base[r, 2]
+        else:
+            r = j - n_base
+            out[i, 0] = extra[r, 0]
+            out[i, 1] = extra[r, 1]
+            out[i, 2] = extra[r, 2]
