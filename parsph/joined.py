@@ -9,8 +9,8 @@ rest (`extra`), in the layout the concatenations gave, and copies each column on
 cell order (`sorted`): the same rows in the same order with the same values, so the same bits.
 
 The old set's columns outside `carried` are not carried over: they read as zero, as after
-Particles.extract(keep, carried). Reads of a whole column (`ps.kind`, `ps.id`) are copies;
-the positions are made once per stage and kept (`x`).
+Particles.extract(keep, carried). Whole columns (`ps.kind`, `ps.id`) are for reading; the
+positions are made once and handed from stage to stage (`x`).
 """
 
 import numba as nb
@@ -49,29 +49,34 @@ class Joined:
     def __len__(self):
         return self.n_base + len(self.extra)
 
+    def _whole(self, name):
+        """Column `name` (or "owned") of every row, for reading: the base's rows keep (zero
+        when not carried), then extra's; the base's own array when that is all."""
+        if name == "owned" or name in self.carried:
+            col = getattr(self.base, name)
+            part = col if self.keep is None else gather(col, self.keep)
+        else:
+            part = np.zeros(_shape(name, self.n_base), dtype=_layout(name)[0])
+        return part if len(self.extra) == 0 else np.concatenate([part, getattr(self.extra, name)])
+
     @property
     def x(self):
-        """Positions (n, 3), made once and kept (the base's own array when that is all)."""
+        """Positions (n, 3), made once and kept until the next stage takes them over."""
         if self._x is None:
-            bx = self.base.x if self.keep is None else gather(self.base.x, self.keep)
-            self._x = bx if len(self.extra) == 0 else np.concatenate([bx, self.extra.x])
+            self._x = self._whole("x")
         return self._x
 
     def __getattr__(self, name):
-        # a whole column other than x, read like a Particles set's (a copy)
+        # a whole column other than x, read like a Particles set's
         if name in COLUMNS or name == "owned":
-            return self.values(name, np.arange(len(self)))
+            return self._whole(name)
         raise AttributeError(name)
 
     def values(self, name, index):
         """Column `name` (or "owned") of the rows `index` (a copy)."""
         index = rows_index(index)
         nb_ = self.n_base
-        if name == "owned":
-            dtype, width = np.bool_, 1
-        else:
-            dtype, width = COLUMNS[name]
-        out = np.zeros((len(index), 3) if width == 3 else (len(index),), dtype=dtype)
+        out = np.zeros(_shape(name, len(index)), dtype=_layout(name)[0])
         in_base = index < nb_
         if name == "owned" or name in self.carried:
             rows = index[in_base]
@@ -89,25 +94,27 @@ class Joined:
                          **{name: self.values(name, index) for name in names})
 
     def restrict(self, mask):
-        """The rows where `mask` holds (no column copied but the positions)."""
+        """The rows where `mask` holds (no column copied but the positions, which this set
+        hands over: it is not read again)."""
         mask = np.asarray(mask, dtype=np.bool_)
         nb_ = self.n_base
         keep = np.flatnonzero(mask[:nb_]) if self.keep is None else self.keep[mask[:nb_]]
         extra = self.extra.take(mask[nb_:]) if len(self.extra) else None
         out = Joined(self.base, keep, self.carried, extra)
         if self._x is not None:
-            out._x = self._x[mask]
+            out._x, self._x = self._x[mask], None
         return out
 
     def append(self, parts):
-        """These rows followed by the rows of the Particles sets `parts` (consumed)."""
+        """These rows followed by the rows of the Particles sets `parts` (consumed; this set
+        hands its positions over, as in restrict)."""
         parts = [p for p in parts if len(p)]
         if not parts:
             return self
         x = None if self._x is None else np.concatenate([self._x] + [p.x for p in parts])
         out = Joined(self.base, self.keep, self.carried,
                      Particles.concatenate([self.extra] + parts))
-        out._x = x
+        out._x, self._x = x, None
         return out
 
     def materialise(self):
@@ -125,9 +132,9 @@ class Joined:
         every = self.keep is None
         cols = {}
         for name in ("owned",) + tuple(COLUMNS):
-            dtype, width = (np.bool_, 1) if name == "owned" else COLUMNS[name]
+            dtype, width = _layout(name)
             carried = name == "owned" or name in self.carried
-            out = (np.empty if carried else np.zeros)((n, 3) if width == 3 else n, dtype=dtype)
+            out = (np.empty if carried else np.zeros)(_shape(name, n), dtype=dtype)
             gather_rows = _gather_joined3 if width == 3 else _gather_joined
             gather_rows(out, order, nb_, keep, every, getattr(self.base, name),
                         getattr(self.extra, name), carried)
@@ -139,6 +146,15 @@ class Joined:
         self.extra.owned = self.extra.owned[:0]
         self._x = None
         return Particles(n, **cols)
+
+
+def _layout(name):
+    """(dtype, width) of a column, or of "owned"."""
+    return (np.bool_, 1) if name == "owned" else COLUMNS[name]
+
+
+def _shape(name, n):
+    return (n, 3) if _layout(name)[1] == 3 else (n,)
 
 
 @nb.njit(cache=True)

@@ -460,7 +460,6 @@ class Simulation:
             self.balance_log.append((self.step + 1, self.t + self.dt, load,
                                      self.slabs.faces.tolist()))
         self._assemble(owned)
-        del owned  # its positions, made for the check, would outlive the rows otherwise
         acc, drho = self._evaluate()
         ps = self.ps
         t0 = time.perf_counter()
